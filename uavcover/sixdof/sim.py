@@ -15,7 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .airframe import NavionAirframe
+from .airframe import P_T_MAX, P_THRUST_ON, NavionAirframe
 from .autopilot import (
     N_INTEG,
     N_REF,
@@ -55,6 +55,8 @@ OUTPUT_KEYS = (
     "load_factor",
     "beta_rad",
     "yaw_rad",
+    "alpha_rad",
+    "thrust_n",
 )
 
 
@@ -63,9 +65,9 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
     """Closed-loop flight: ``n_out`` samples, each ``n_sub`` RK4 steps of ``dt`` [s].
 
     The autopilot runs at every integration step (sample-and-hold controls over the step).
-    ``x``, ``act`` and ``integ`` are advanced in place.  Returns the ``(n_out, 10)`` samples.
+    ``x``, ``act`` and ``integ`` are advanced in place.  Returns the ``(n_out, len(OUTPUT_KEYS))`` samples.
     """
-    out = np.empty((n_out, 11))
+    out = np.empty((n_out, 13))
     k1 = np.empty(12)
     k2 = np.empty(12)
     k3 = np.empty(12)
@@ -78,7 +80,7 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
             _rk4_step_into(x, act, prm, dt, k1, k2, k3, k4, tmp)
             step += 1
         # Outputs at the sample instant, with the controls now applied.
-        vt, _alpha, beta, n_lift = _air_data(x, act, prm)
+        vt, alpha, beta, n_lift = _air_data(x, act, prm)
         out[i, 0] = step * dt
         out[i, 1] = x[X_N]
         out[i, 2] = x[X_E]
@@ -90,6 +92,8 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
         out[i, 8] = n_lift
         out[i, 9] = beta
         out[i, 10] = x[X_PSI]
+        out[i, 11] = alpha
+        out[i, 12] = act[3] * prm[P_T_MAX] * prm[P_THRUST_ON]
     return out
 
 
@@ -177,8 +181,9 @@ class SixDofAircraft:
         Returns samples at t = dt_s, 2 dt_s, ..., tau_s relative to the call
         (``n = round(tau_s / dt_s)`` samples) with keys ``t_s``, ``x_m`` (north), ``y_m``
         (east), ``psi_rad`` (course, unwrapped), ``z_m`` (altitude), ``phi_rad``,
-        ``theta_rad``, ``airspeed_m_s``, ``load_factor`` (lift / weight), ``beta_rad`` and
-        ``yaw_rad`` (Euler yaw, unwrapped).
+        ``theta_rad``, ``airspeed_m_s``, ``load_factor`` (lift / weight), ``beta_rad``,
+        ``yaw_rad`` (Euler yaw, unwrapped), ``alpha_rad`` (angle of attack) and ``thrust_n``
+        (propeller thrust [N]).
 
         Raises ``ValueError`` if ``dt_s`` is not a multiple of ``dt_int_s`` (within 1e-9),
         if ``tau_s`` or ``dt_s`` is not positive, or if :meth:`start` was not called.
