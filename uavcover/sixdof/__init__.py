@@ -29,19 +29,13 @@ if not _os.environ.get("NUMBA_CACHE_DIR"):  # a user's own setting wins
 
 from .airframe import NavionAirframe
 from .atmosphere import G0_M_S2, isa_density
-from .autopilot import (
-    AutopilotDesign,
-    DesignSpec,
-    altitude_bandwidth,
-    design_autopilot,
-    place_structured,
-    turn_trim,
-    turn_trim_table,
-)
+from .design import design_autopilot
 from .dynamics import CONTROL_NAMES, STATE_NAMES, air_data, derivatives, rk4_step, simulate
 from .linear import Mode, identify_modes, jacobians, mode_table, modes, split
+from .longitudinal import altitude_bandwidth
 from .sim import OUTPUT_KEYS, SixDofAircraft
-from .trim import TrimPoint, trim_level
+from .spec import AutopilotDesign, DesignSpec, place_structured
+from .trim import TrimPoint, trim_level, turn_trim, turn_trim_table
 
 __all__ = [
     "CONTROL_NAMES",

@@ -16,8 +16,9 @@ import numpy as np
 from numba import njit
 
 from .airframe import P_T_MAX, P_THRUST_ON, NavionAirframe
-from .autopilot import (
-    N_INTEG,
+from .design import N_INTEG, design_autopilot, gains_array
+from .dynamics import X_D, X_E, X_N, X_PHI, X_PSI, X_THETA, _air_data, _rk4_step_into
+from .laws import (
     N_REF,
     R_DA_FF,
     R_DR_FF,
@@ -27,20 +28,12 @@ from .autopilot import (
     R_V_ARC,
     R_X0,
     R_Y0,
-    T_DA,
-    T_DR,
-    T_OMEGA,
-    T_PHI,
-    DesignSpec,
     _autopilot_step,
     _course,
     _interp_col,
-    design_autopilot,
-    gains_array,
-    turn_trim_table,
 )
-from .dynamics import X_D, X_E, X_N, X_PHI, X_PSI, X_THETA, _air_data, _rk4_step_into
-from .trim import TrimPoint, trim_level
+from .spec import DesignSpec
+from .trim import T_DA, T_DR, T_OMEGA, T_PHI, TrimPoint, trim_level, turn_trim_table
 
 # Columns of the jitted kernel's output.
 OUTPUT_KEYS = (
@@ -65,7 +58,8 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
     """Closed-loop flight: ``n_out`` samples, each ``n_sub`` RK4 steps of ``dt`` [s].
 
     The autopilot runs at every integration step (sample-and-hold controls over the step).
-    ``x``, ``act`` and ``integ`` are advanced in place.  Returns the ``(n_out, len(OUTPUT_KEYS))`` samples.
+    ``x``, ``act`` and ``integ`` are advanced in place.  Returns the samples, one column per
+    key of :data:`OUTPUT_KEYS`.
     """
     out = np.empty((n_out, 13))
     k1 = np.empty(12)
