@@ -168,7 +168,7 @@ def test_designed_loops_are_stable_and_altitude_gains_depend_on_tau(aircraft):
 def test_fly_interface(aircraft):
     aircraft.start(10.0, 10.0, math.radians(45.0))
     out = aircraft.fly(0.1, 2.0, 0.1)
-    assert set(out) == set(OUTPUT_KEYS)
+    assert set(out) == {*OUTPUT_KEYS, "omega_ref_rad_s"}
     assert all(v.shape == (20,) for v in out.values())
     np.testing.assert_allclose(out["t_s"], 0.1 * np.arange(1, 21))
     state = aircraft.state
@@ -201,8 +201,7 @@ def test_straight_flight_follows_the_kinematic_model(aircraft):
 
 @pytest.mark.parametrize("omega", [0.3142, -0.2])
 def test_constant_turn_rate_is_a_coordinated_level_turn(omega):
-    # reference="arc": track the exact Dubins circle (the default tracks eq. (5h)-(5i)).
-    aircraft = SixDofAircraft(V, H, tau_s=6.0, reference="arc")
+    aircraft = SixDofAircraft(V, H, tau_s=6.0)
     aircraft.start(0.0, 0.0, 0.0)
     out = aircraft.fly(omega, 15.0, 0.1)
     late = out["t_s"] > 10.0
@@ -214,10 +213,13 @@ def test_constant_turn_rate_is_a_coordinated_level_turn(omega):
     assert np.max(np.abs(out["load_factor"][late] - 1.0 / math.cos(bank))) < 0.02
     assert np.max(np.abs(out["z_m"] - H)) < 0.5
     assert np.max(np.abs(out["airspeed_m_s"] - V)) < 0.2
-    # The path closes on the circle of radius v / omega around the turn centre.
+    # The path closes on a circle of radius v / omega (its centre fitted: the roll-in from
+    # wings level shifts it).
+    x, y = out["x_m"][late], out["y_m"][late]
+    a = np.column_stack([2 * x, 2 * y, np.ones_like(x)])
+    (cx, cy, c), *_ = np.linalg.lstsq(a, x**2 + y**2, rcond=None)
+    r = np.hypot(x - cx, y - cy)
     radius = V / abs(omega)
-    centre = np.array([0.0, math.copysign(radius, omega)])
-    r = np.hypot(out["x_m"][late] - centre[0], out["y_m"][late] - centre[1])
     assert np.max(np.abs(r - radius)) < 0.01 * radius
 
 
@@ -225,15 +227,15 @@ def test_short_random_sequence_tracks_the_planner_prediction(aircraft):
     rng = np.random.default_rng(7)
     aircraft.start(10.0, 10.0, math.radians(45.0))
     tau, dt = 6.0, 0.1
+    omega_now = 0.0
     for omega in rng.uniform(-0.3142, 0.3142, 10):
         s = aircraft.state
         x0, y0 = s[0], s[1]
         psi = aircraft.course_rad  # what fly() last returned as psi_rad
+        # Eq. (5h)-(5i) from the flown state with the turn model's roll-in (the planner's).
+        xp, yp, _, _ = aircraft.turn_model.propagate(x0, y0, psi, omega, dt, 60, omega_now)
         out = aircraft.fly(omega, tau, dt)
-        # Eq. (5h)-(5i) from the flown state.
-        k = np.arange(1, out["t_s"].size + 1)
-        xp = x0 + V * dt * np.cumsum(np.cos(psi + omega * dt * k))
-        yp = y0 + V * dt * np.cumsum(np.sin(psi + omega * dt * k))
+        omega_now = out["omega_ref_rad_s"][-1]
         err = math.hypot(out["x_m"][-1] - xp[-1], out["y_m"][-1] - yp[-1])
         assert err < 0.01 * V * tau
         assert np.max(np.abs(out["z_m"] - H)) < 3.0

@@ -7,6 +7,9 @@ psi = yaw, which is the same equation, so states pass between the two unchanged.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from .params import G_M_S2
@@ -39,3 +42,104 @@ def propagate(
     x = x_m + step * np.cumsum(np.cos(psi))
     y = y_m + step * np.cumsum(np.sin(psi))
     return x, y, psi
+
+
+ROLL_SUBSTEPS = 10
+"""Sub-steps per integration step over which a roll's heading change is integrated."""
+
+
+def bank_angle(omega_rad_s: float | np.ndarray, speed_m_s: float) -> float | np.ndarray:
+    """Bank of a level coordinated turn at turn rate omega: atan(omega v / g) [rad]."""
+    return np.arctan(np.asarray(omega_rad_s) * speed_m_s / G_M_S2)
+
+
+@dataclass(frozen=True)
+class TurnModel:
+    """How the vehicle's turn rate follows a commanded one: the planner's prediction model.
+
+    With ``roll_rate_rad_s=None`` the turn rate changes at once, eq. (1) integrated as
+    eqs. (5h)-(5i): the paper's Dubins car (``sim=kinematic``). With a roll rate, the bank of
+    a level coordinated turn, atan(omega v / g), moves from the current turn's to the
+    commanded one's at that rate, speeding up and slowing down at ``roll_accel_rad_s2``, and
+    the turn rate follows it, g tan(phi) / v: the reference the 6-DOF's autopilots can fly (a
+    bank cannot jump), which the planner then predicts too.
+    """
+
+    speed_m_s: float
+    roll_rate_rad_s: float | None = None
+    roll_accel_rad_s2: float = math.inf
+
+    def roll_time_s(self, phi0_rad: float, phi1_rad: float) -> float:
+        """Time to roll from bank phi0 to phi1 [s] (0 without a roll rate)."""
+        if self.roll_rate_rad_s is None:
+            return 0.0
+        d, p, a = abs(phi1_rad - phi0_rad), self.roll_rate_rad_s, self.roll_accel_rad_s2
+        if d >= p * p / a:
+            return d / p + p / a
+        return 2.0 * math.sqrt(d / a)
+
+    def bank(self, phi0_rad: float, phi1_rad: float, t_s: np.ndarray) -> np.ndarray:
+        """Bank [rad] at times ``t_s`` into a roll from phi0 to phi1: the roll rate rises at the
+        roll acceleration to the roll rate (or as far as it gets), holds, and falls again."""
+        d = abs(phi1_rad - phi0_rad)
+        sign = 1.0 if phi1_rad >= phi0_rad else -1.0
+        p, a = self.roll_rate_rad_s, self.roll_accel_rad_s2
+        total = self.roll_time_s(phi0_rad, phi1_rad)
+        if not math.isfinite(a):
+            rolled = np.minimum(p * t_s, d)
+        else:
+            peak = min(p, math.sqrt(d * a))
+            ta = peak / a  # time to reach the peak rate
+            t = np.clip(t_s, 0.0, total)
+            rise = 0.5 * a * np.minimum(t, ta) ** 2
+            hold = peak * np.clip(t - ta, 0.0, total - 2.0 * ta)
+            tail = np.clip(t - (total - ta), 0.0, ta)
+            fall = peak * tail - 0.5 * a * tail**2
+            rolled = np.minimum(rise + hold + fall, d)
+        return phi0_rad + sign * rolled
+
+    def rates(self, omega0: float, omega1: float, dt_s: float, steps: int) -> np.ndarray:
+        """Mean turn rate over each of ``steps`` intervals of ``dt_s`` after a command of
+        ``omega1`` given while turning at ``omega0`` [rad/s]."""
+        if self.roll_rate_rad_s is None or omega0 == omega1:
+            return np.full(steps, float(omega1))
+        v = self.speed_m_s
+        phi0, phi1 = float(bank_angle(omega0, v)), float(bank_angle(omega1, v))
+        # heading turned: g tan(phi) / v integrated over the roll (trapezoid, ROLL_SUBSTEPS per
+        # interval), then omega1 once rolled in
+        t = dt_s * np.arange(steps + 1)
+        t_roll = min(self.roll_time_s(phi0, phi1), t[-1])
+        fine = np.linspace(0.0, t_roll, max(2, int(math.ceil(t_roll / dt_s)) * ROLL_SUBSTEPS + 1))
+        w = G_M_S2 * np.tan(self.bank(phi0, phi1, fine)) / v
+        turned_fine = np.concatenate(([0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(fine))))
+        turned = np.where(
+            t <= t_roll,
+            np.interp(t, fine, turned_fine),
+            turned_fine[-1] + omega1 * (t - t_roll),
+        )
+        return np.diff(turned) / dt_s
+
+    def propagate(
+        self,
+        x_m: float,
+        y_m: float,
+        psi_rad: float,
+        omega_rad_s: float,
+        dt_s: float,
+        steps: int,
+        omega0_rad_s: float | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Fly a command from a pose turning at ``omega0_rad_s`` (default: already at the
+        command), eqs. (5h)-(5i) with the turn rate of each interval.
+
+        Returns x, y, psi at t = dt, ..., steps dt (as :func:`propagate`) and the turn rate of
+        each interval.
+        """
+        omega0 = omega_rad_s if omega0_rad_s is None else omega0_rad_s
+        w = self.rates(omega0, omega_rad_s, dt_s, steps)
+        if self.roll_rate_rad_s is None or omega0 == omega_rad_s:
+            x, y, psi = propagate(x_m, y_m, psi_rad, omega_rad_s, self.speed_m_s, dt_s, steps)
+            return x, y, psi, w
+        psi = psi_rad + np.cumsum(w * dt_s)
+        step = self.speed_m_s * dt_s
+        return x_m + step * np.cumsum(np.cos(psi)), y_m + step * np.cumsum(np.sin(psi)), psi, w

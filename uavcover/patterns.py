@@ -24,7 +24,7 @@ from shapely.geometry.base import BaseGeometry
 from . import dubins
 from .coverage import CoverageMap
 from .energy import PowerModel
-from .kinematics import load_factor, propagate
+from .kinematics import TurnModel, load_factor
 from .objective import Outcome
 from .params import Pose, Scenario
 
@@ -369,9 +369,12 @@ def _rotate_ring_to(leg, x, y):
 class PatternPlanner:
     """Follows a boustrophedon or spiral reference path with L1 guidance (``planner=``)."""
 
-    def __init__(self, scenario: Scenario, coverage: CoverageMap) -> None:
+    def __init__(
+        self, scenario: Scenario, coverage: CoverageMap, turn_model: TurnModel | None = None
+    ) -> None:
         from .planner import build_no_fly
 
+        self.turn = turn_model if turn_model is not None else TurnModel(scenario.vehicle.speed_m_s)
         s = scenario.settings
         self.scenario = scenario
         self.coverage = coverage
@@ -458,8 +461,8 @@ class PatternPlanner:
         )
         homing = self._i >= p.exit_start
         steps = int(round(self.step_s / self.dt))
-        x, y, psi = propagate(
-            state.x_m, state.y_m, state.psi_rad, omega, self.speed, self.dt, steps
+        x, y, psi, _ = self.turn.propagate(
+            state.x_m, state.y_m, state.psi_rad, omega, self.dt, steps, state.omega_rad_s
         )
         ex, ey = self.scenario.exit_xy
         d_exit = math.hypot(x[-1] - ex, y[-1] - ey)

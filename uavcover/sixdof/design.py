@@ -12,7 +12,7 @@ from .lateral import lateral_cached
 from .linear import identify_modes, jacobians, split
 from .longitudinal import design_longitudinal
 from .spec import AutopilotDesign, DesignSpec
-from .trim import TrimPoint
+from .trim import T_PHI, TrimPoint, turn_trim
 
 # ---------------------------------------------------------------------------------------------
 # Gain / reference array layout for the jitted control law.
@@ -41,14 +41,18 @@ G_XI_V_MAX = 21
 G_XI_PHI_MAX = 22
 G_XI_PSI_MAX = 23
 G_PHI_CORR_MAX = 24
-N_GAINS = 25
+G_N_LIMIT = 25
+G_P_CMD_MAX = 26
+G_P_DOT_CMD_MAX = 27
+N_GAINS = 28
 
 # Integrator state layout.
 I_H = 0
 I_V = 1
 I_PHI = 2
 I_PSI = 3
-N_INTEG = 4
+I_PHI_CMD = 4  # not an integrator: the last bank command, for its rate limit
+N_INTEG = 5
 
 
 def design_autopilot(
@@ -102,8 +106,29 @@ def design_autopilot(
     )
 
 
-def gains_array(design: AutopilotDesign, trim: TrimPoint, spec: DesignSpec) -> np.ndarray:
-    """The gains, references and limits as the float array the jitted control law reads."""
+def bank_limit(
+    airframe: NavionAirframe, speed_m_s: float, altitude_m: float, n_max: float, spec: DesignSpec
+) -> float:
+    """Largest bank the heading hold may command [rad]: that of the steady coordinated level
+    turn at eq. (3)'s turn rate for ``n_max`` (the planner's tightest turn), plus
+    ``spec.bank_margin_rad`` of room to correct in it.
+
+    The trim bank is a little above acos(1 / n_max) because the thrust carries part of the
+    weight; the margin left below acos(1 / n_max) + 2 deg is for the roll loop's overshoot.
+    """
+    omega = airframe.g_m_s2 * math.sqrt(n_max**2 - 1.0) / speed_m_s
+    phi = turn_trim(airframe, speed_m_s, altitude_m, omega)[T_PHI]
+    return float(phi) + spec.bank_margin_rad
+
+
+def gains_array(
+    design: AutopilotDesign, trim: TrimPoint, spec: DesignSpec, bank_max_rad: float, n_max: float
+) -> np.ndarray:
+    """The gains, references and limits as the float array the jitted control laws read.
+
+    ``bank_max_rad`` bounds the bank command (:func:`bank_limit`); the altitude hold stops
+    pulling above ``n_max + spec.load_factor_margin``.
+    """
     gk = np.zeros(N_GAINS)
     gk[G_K_THETA] = design.k_theta
     gk[G_K_Q] = design.k_q
@@ -122,10 +147,13 @@ def gains_array(design: AutopilotDesign, trim: TrimPoint, spec: DesignSpec) -> n
     gk[G_K_XTRACK] = design.k_xtrack
     gk[G_V_REF] = trim.speed_m_s
     gk[G_H_REF] = trim.altitude_m
-    gk[G_PHI_MAX] = spec.bank_max_rad
+    gk[G_PHI_MAX] = bank_max_rad
+    gk[G_N_LIMIT] = n_max + spec.load_factor_margin
     gk[G_THETA_DEV_MAX] = spec.pitch_dev_max_rad
     gk[G_XTRACK_HEADING_MAX] = spec.xtrack_heading_max_rad
     gk[G_PHI_CORR_MAX] = spec.bank_correction_max_rad
+    gk[G_P_CMD_MAX] = spec.bank_command_rate_ratio * spec.roll_rate_ref_rad_s
+    gk[G_P_DOT_CMD_MAX] = spec.roll_accel_ref_rad_s2
     # Integrator clamps: the integral term alone may use at most the whole actuator range.
     gk[G_XI_H_MAX] = spec.pitch_dev_max_rad / max(abs(design.ki_h), 1e-12)
     gk[G_XI_V_MAX] = 1.0 / max(abs(design.ki_v), 1e-12)

@@ -15,25 +15,13 @@ import math
 import numpy as np
 from numba import njit
 
+from ..kinematics import TurnModel
 from .airframe import P_T_MAX, P_THRUST_ON, NavionAirframe
-from .design import N_INTEG, design_autopilot, gains_array
+from .design import G_PHI_MAX, N_INTEG, bank_limit, design_autopilot, gains_array
 from .dynamics import X_D, X_E, X_N, X_PHI, X_PSI, X_THETA, _air_data, _rk4_step_into
-from .laws import (
-    N_REF,
-    R_DA_FF,
-    R_DR_FF,
-    R_OMEGA,
-    R_PHI_FF,
-    R_PSI0,
-    R_V_ARC,
-    R_X0,
-    R_Y0,
-    _autopilot_step,
-    _course,
-    _interp_col,
-)
+from .laws import _course, autopilot_step, reference_at
 from .spec import DesignSpec
-from .trim import T_DA, T_DR, T_OMEGA, T_PHI, TrimPoint, trim_level, turn_trim_table
+from .trim import TrimPoint, trim_level, turn_trim_table
 
 # Columns of the jitted kernel's output.
 OUTPUT_KEYS = (
@@ -50,18 +38,24 @@ OUTPUT_KEYS = (
     "yaw_rad",
     "alpha_rad",
     "thrust_n",
+    "load_factor_peak",
+    "bank_peak_rad",
+    "alpha_peak_rad",
 )
 
 
 @njit(cache=True)
-def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
-    """Closed-loop flight: ``n_out`` samples, each ``n_sub`` RK4 steps of ``dt`` [s].
+def _fly_kernel(x, act, integ, prm, gk, table, ref_x, ref_y, ref_psi, ref_w, ref_dt, n_sub, dt):
+    """Closed-loop flight along a reference: one sample every ``n_sub`` RK4 steps of ``dt`` [s].
 
-    The autopilot runs at every integration step (sample-and-hold controls over the step).
-    ``x``, ``act`` and ``integ`` are advanced in place.  Returns the samples, one column per
-    key of :data:`OUTPUT_KEYS`.
+    The reference (:func:`~.laws.reference_at`) has one chord per sample.  The autopilots run
+    at every integration step (sample-and-hold controls over the step).  ``x``, ``act`` and
+    ``integ`` are advanced in place.  Returns the samples, one column per key of
+    :data:`OUTPUT_KEYS`; the ``*_peak`` columns are the largest values over the integration
+    steps since the previous sample.
     """
-    out = np.empty((n_out, 13))
+    n_out = ref_psi.shape[0]
+    out = np.empty((n_out, len(OUTPUT_KEYS)))
     k1 = np.empty(12)
     k2 = np.empty(12)
     k3 = np.empty(12)
@@ -69,10 +63,19 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
     tmp = np.empty(12)
     step = 0
     for i in range(n_out):
+        n_peak = 0.0
+        bank_peak = 0.0
+        alpha_peak = -10.0
         for _ in range(n_sub):
-            _autopilot_step(x, act, integ, gk, table, ref, step * dt, prm, dt)
+            px, py, psi_r, w_r = reference_at(step * dt, ref_dt, ref_x, ref_y, ref_psi, ref_w)
+            _vt, alpha, _beta, n_lift = autopilot_step(
+                x, act, integ, gk, table, px, py, psi_r, w_r, prm, dt
+            )
             _rk4_step_into(x, act, prm, dt, k1, k2, k3, k4, tmp)
             step += 1
+            n_peak = max(n_peak, n_lift)
+            bank_peak = max(bank_peak, abs(x[X_PHI]))
+            alpha_peak = max(alpha_peak, alpha)
         # Outputs at the sample instant, with the controls now applied.
         vt, alpha, beta, n_lift = _air_data(x, act, prm)
         out[i, 0] = step * dt
@@ -88,26 +91,41 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref, n_out, n_sub, dt):
         out[i, 10] = x[X_PSI]
         out[i, 11] = alpha
         out[i, 12] = act[3] * prm[P_T_MAX] * prm[P_THRUST_ON]
+        out[i, 13] = max(n_peak, n_lift)
+        out[i, 14] = max(bank_peak, abs(x[X_PHI]))
+        out[i, 15] = max(alpha_peak, alpha)
     return out
 
 
 @functools.lru_cache(maxsize=32)
 def _setup(
-    airframe: NavionAirframe, speed_m_s: float, altitude_m: float, tau_s: float, spec: DesignSpec
+    airframe: NavionAirframe,
+    speed_m_s: float,
+    altitude_m: float,
+    tau_s: float,
+    spec: DesignSpec,
+    n_max: float,
 ):
     trim = trim_level(airframe, speed_m_s, altitude_m)
     design = design_autopilot(airframe, trim, tau_s, spec)
-    # Feedforward table up to the eq.-(3) limit of load factor 1.6 (beyond the planner's 1.5).
-    n_max = 1.6
-    omega_max = airframe.g_m_s2 * math.sqrt(n_max**2 - 1.0) / speed_m_s
+    # Feedforward table up to the load factor limit of the pull limiter, and a little beyond.
+    n_table = n_max + 2.0 * spec.load_factor_margin + 0.04
+    omega_max = airframe.g_m_s2 * math.sqrt(n_table**2 - 1.0) / speed_m_s
     table = turn_trim_table(airframe, speed_m_s, altitude_m, omega_max, 16)
-    gk = gains_array(design, trim, spec)
+    bank = bank_limit(airframe, speed_m_s, altitude_m, n_max, spec)
+    gk = gains_array(design, trim, spec, bank, n_max)
     gk.setflags(write=False)
     return trim, design, table, gk
 
 
 class SixDofAircraft:
     """The 6-DOF 1/10-scale Navion with altitude, velocity and heading hold (paper Section 4).
+
+    Each :meth:`fly` call tracks a reference the aircraft can fly: the planner's 3-DOF
+    prediction with the bank moving at ``spec.roll_rate_ref_rad_s`` and
+    ``spec.roll_accel_ref_rad_s2`` (:attr:`turn_model`, the
+    same model the planner predicts with), never banking beyond the load-factor limit
+    ``n_max`` allows (:func:`~.design.bank_limit`) and limiting the altitude hold's pull.
 
     Parameters
     ----------
@@ -116,10 +134,8 @@ class SixDofAircraft:
     tau_s : turn duration [s]; the altitude-hold gains are designed for it (Sec. 4.1).
     dt_int_s : fixed RK4 step [s]; the autopilots run at the same rate.
     airframe : defaults to :class:`NavionAirframe` (1/10-scale Navion).
-    spec : autopilot design targets, :class:`~uavcover.sixdof.autopilot.DesignSpec`.
-    reference : path the heading hold tracks in each :meth:`fly` call: ``"planner"`` (default)
-        the planner's eq. (5h)-(5i) prediction at the call's ``dt_s`` (heading lead
-        omega dt / 2), or ``"arc"`` the exact Dubins arc from the current course.
+    spec : autopilot design targets, :class:`~uavcover.sixdof.spec.DesignSpec`.
+    n_max : the vehicle's load-factor limit [-] (Table 1: 1.5).
     """
 
     def __init__(
@@ -130,54 +146,66 @@ class SixDofAircraft:
         dt_int_s: float = 0.01,
         airframe: NavionAirframe | None = None,
         spec: DesignSpec | None = None,
-        reference: str = "planner",
+        n_max: float = 1.5,
     ) -> None:
         if dt_int_s <= 0:
             raise ValueError("dt_int_s must be positive")
-        if reference not in ("planner", "arc"):
-            raise ValueError(f"reference must be 'planner' or 'arc', not {reference!r}")
-        self.reference = reference
         self.airframe = airframe if airframe is not None else NavionAirframe()
         self.speed_m_s = float(speed_m_s)
         self.altitude_m = float(altitude_m)
         self.tau_s = float(tau_s)
         self.dt_int_s = float(dt_int_s)
         self.spec = spec if spec is not None else DesignSpec()
+        self.n_max = float(n_max)
         self.trim: TrimPoint
         self.trim, self.design, self._table, self._gk = _setup(
-            self.airframe, self.speed_m_s, self.altitude_m, self.tau_s, self.spec
+            self.airframe, self.speed_m_s, self.altitude_m, self.tau_s, self.spec, self.n_max
         )
+        self.turn_model = TurnModel(
+            self.speed_m_s, self.spec.roll_rate_ref_rad_s, self.spec.roll_accel_ref_rad_s2
+        )
+        """What the autopilots track and the planner predicts with: bank at a limited rate."""
+        self.bank_limit_rad = float(self._gk[G_PHI_MAX])
+        """Largest bank the heading hold commands [rad]."""
+        self.alpha_stall_rad = self.airframe.alpha_stall_rad
+        """Angle of attack beyond which the airframe stalls [rad]."""
         self._prm = self.airframe.to_array()
         self._x = np.zeros(12)
         self._act = np.zeros(4)
         self._integ = np.zeros(N_INTEG)
+        self._omega_ref = 0.0
         self._started = False
         self.time_s = 0.0
         """Simulated time since :meth:`start` [s]."""
 
     def start(self, x_m: float, y_m: float, psi_rad: float) -> None:
         """Place the aircraft trimmed straight-and-level at (x, y), heading psi, mission speed
-        and altitude; actuators at trim, integrators zeroed."""
+        and altitude; actuators at trim, integrators zeroed, reference wings level."""
         self._x = self.trim.state.copy()
         self._x[X_N] = x_m
         self._x[X_E] = y_m
         self._x[X_PSI] = psi_rad
         self._act = self.trim.controls.copy()
         self._integ = np.zeros(N_INTEG)
+        self._omega_ref = 0.0
         self._started = True
         self.time_s = 0.0
 
     def fly(self, omega_rad_s: float, tau_s: float, dt_s: float) -> dict[str, np.ndarray]:
         """Fly the commanded turn rate for tau_s seconds with the autopilots in the loop.
 
-        Continues from the current state (integrators included).  The heading reference ramps
-        from the current course at ``omega_rad_s`` (so the turn ends at psi0 + omega tau).
+        Continues from the current state (integrators included).  The reference is
+        :attr:`turn_model`'s prediction from the current position and course at ``dt_s``:
+        the bank moves from the previous reference's to the command's at the roll rate, the
+        course and position follow it (eqs. (5h)-(5i) with that turn rate).
         Returns samples at t = dt_s, 2 dt_s, ..., tau_s relative to the call
         (``n = round(tau_s / dt_s)`` samples) with keys ``t_s``, ``x_m`` (north), ``y_m``
         (east), ``psi_rad`` (course, unwrapped), ``z_m`` (altitude), ``phi_rad``,
         ``theta_rad``, ``airspeed_m_s``, ``load_factor`` (lift / weight), ``beta_rad``,
-        ``yaw_rad`` (Euler yaw, unwrapped), ``alpha_rad`` (angle of attack) and ``thrust_n``
-        (propeller thrust [N]).
+        ``yaw_rad`` (Euler yaw, unwrapped), ``alpha_rad`` (angle of attack), ``thrust_n``
+        (propeller thrust [N]), ``load_factor_peak``, ``bank_peak_rad`` (largest |bank|) and
+        ``alpha_peak_rad`` (largest over the integration steps since the previous sample), and
+        ``omega_ref_rad_s`` (the reference's turn rate over the sample).
 
         Raises ``ValueError`` if ``dt_s`` is not a multiple of ``dt_int_s`` (within 1e-9),
         if ``tau_s`` or ``dt_s`` is not positive, or if :meth:`start` was not called.
@@ -194,39 +222,28 @@ class SixDofAircraft:
         if n_out < 1:
             raise ValueError(f"tau_s = {tau_s} is shorter than dt_s = {dt_s}")
 
-        omega = float(omega_rad_s)
-        table = self._table
-        ref = np.empty(N_REF)
-        course0 = _course(self._x)
-        ref[R_OMEGA] = omega
-        half = 0.5 * omega * dt_s
-        if self.reference == "planner" and abs(half) > 1e-12:
-            # Eq. (5h)-(5i), x_k = x_(k-1) + v dt cos(psi_(k-1) + omega dt): its points lie on
-            # the arc that starts with heading psi0 + omega dt / 2 and runs at
-            # v (omega dt / 2) / sin(omega dt / 2).
-            ref[R_PSI0] = course0 + half
-            ref[R_V_ARC] = self.speed_m_s * half / math.sin(half)
-        else:
-            ref[R_PSI0] = course0
-            ref[R_V_ARC] = self.speed_m_s
-        ref[R_X0] = self._x[X_N]
-        ref[R_Y0] = self._x[X_E]
-        ref[R_PHI_FF] = _interp_col(table, T_PHI, T_OMEGA, omega)
-        ref[R_DA_FF] = _interp_col(table, T_DA, T_OMEGA, omega)
-        ref[R_DR_FF] = _interp_col(table, T_DR, T_OMEGA, omega)
+        x0, y0, course0 = float(self._x[X_N]), float(self._x[X_E]), float(_course(self._x))
+        rx, ry, rpsi, rw = self.turn_model.propagate(
+            x0, y0, course0, float(omega_rad_s), dt_s, n_out, self._omega_ref
+        )
         out = _fly_kernel(
             self._x,
             self._act,
             self._integ,
             self._prm,
             self._gk,
-            table,
-            ref,
-            n_out,
+            self._table,
+            np.concatenate(([x0], rx)),
+            np.concatenate(([y0], ry)),
+            np.ascontiguousarray(rpsi),
+            np.ascontiguousarray(rw),
+            float(dt_s),
             n_sub,
             self.dt_int_s,
         )
         res = {key: out[:, i].copy() for i, key in enumerate(OUTPUT_KEYS)}
+        res["omega_ref_rad_s"] = rw
+        self._omega_ref = float(rw[-1])
         self.time_s += n_out * n_sub * self.dt_int_s
         return res
 

@@ -29,6 +29,15 @@ class DesignSpec:
     then refined by output-feedback LQR with Bryson weights (``max_*``: the largest acceptable
     excursion of each quantity) on the linear model augmented with actuator lags
     ``actuator_equiv_deflection_rad / rate_limit`` (the lag of a rate limiter at that amplitude).
+
+    Envelope (the control laws' limits): the bank command stays within ``bank_margin_rad`` of
+    the steady turn at the load-factor limit (see ``design.bank_limit``), a correction to the
+    bank feedforward within ``bank_correction_max_rad``; the reference's bank moves at
+    ``roll_rate_ref_rad_s``, speeding up and slowing down at ``roll_accel_ref_rad_s2``; the
+    bank command moves at most ``bank_command_rate_ratio`` times as fast (room to correct),
+    slowing towards the bank limit as if it decelerated at that roll acceleration; the
+    altitude hold never asks for more angle of attack than gives
+    ``n_max + load_factor_margin``.
     """
 
     # longitudinal
@@ -64,9 +73,13 @@ class DesignSpec:
     max_rudder_rad: float = math.radians(10.0)
     actuator_equiv_deflection_rad: float = math.radians(5.0)
     throttle_equiv_step: float = 0.1
-    # command limits in the control law
-    bank_max_rad: float = math.radians(60.0)
+    # envelope and command limits in the control laws
+    bank_margin_rad: float = math.radians(0.25)
     bank_correction_max_rad: float = math.radians(20.0)
+    roll_rate_ref_rad_s: float = math.radians(60.0)
+    roll_accel_ref_rad_s2: float = math.radians(200.0)
+    bank_command_rate_ratio: float = 1.5
+    load_factor_margin: float = 0.02
     pitch_dev_max_rad: float = math.radians(15.0)
     xtrack_heading_max_rad: float = math.radians(20.0)
 
