@@ -18,7 +18,15 @@ import pandas as pd
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
-EXPERIMENTS = ("fig10_11", "fig12", "fig13", "fig14_15", "baselines", "exit_reserve")
+EXPERIMENTS = (
+    "fig10_11",
+    "fig12",
+    "fig13",
+    "fig14_15",
+    "baselines",
+    "exit_reserve",
+    "airframe_power",
+)
 FIGURES = ("fig10", "fig11", "fig12", "fig13", "fig14", "fig15", "baselines")
 
 

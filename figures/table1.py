@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # `python figures/
 import pandas as pd
 
 from figures import common
-from uavcover.params import PAPER_SQUARE_SIDE_M, Battery, Sensor, Vehicle
+from uavcover.params import PAPER_SQUARE_SIDE_M, Battery, PlannerSettings, Sensor, Vehicle
 
 log = logging.getLogger("figures")
 
@@ -30,7 +30,8 @@ PAPER_AREA_M2 = 598_100.0
 def table() -> pd.DataFrame:
     """Table 1 and the derived quantities, one row each."""
     vehicle, battery, sensor = Vehicle(), Battery(), Sensor()
-    speed_check = PAPER_AREA_M2 / (2 * sensor.radius_m * battery.endurance_s)
+    duration_s = PlannerSettings().duration_s  # T_f of the time constraint
+    speed_check = PAPER_AREA_M2 / (2 * sensor.radius_m * duration_s)
     if not math.isclose(vehicle.speed_m_s, speed_check, rel_tol=1e-4):
         log.warning(
             "%s: v = %g m/s, but 598,100 m^2 / (2 r T_f) = %g m/s",
@@ -45,7 +46,7 @@ def table() -> pd.DataFrame:
         ("electric charge", battery.capacity_mah, "mAh", "Table 1"),
         ("voltage", battery.voltage_v, "V", "Table 1"),
         ("camera footprint radius r", sensor.radius_m, "m", "Table 1"),
-        ("nominal mission duration T_f", battery.endurance_s, "s", "Sec. 5.3.3 (stated)"),
+        ("nominal mission duration T_f", duration_s, "s", "Sec. 5.3.3 (stated)"),
         ("region side", PAPER_SQUARE_SIDE_M, "m", "derived: sqrt(598,100 m^2), Sec. 5"),
         ("speed v", vehicle.speed_m_s, "m/s", "derived: 598,100 m^2 / (2 r T_f)"),
         (
@@ -54,7 +55,12 @@ def table() -> pd.DataFrame:
             "J",
             "derived: charge x voltage x 3600 s/h x motor efficiency",
         ),
-        ("level-flight power P_level", battery.level_power_w, "W", "derived: E_total / T_f"),
+        (
+            "level-flight power P_level",
+            vehicle.level_power_w,
+            "W",
+            "derived: E_total / T_f, the vehicle's level power at v",
+        ),
         (
             "max turn rate w_max",
             vehicle.omega_max_rad_s,

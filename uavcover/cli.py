@@ -41,13 +41,17 @@ OUTPUT_FILES = (
 
 
 def make_executor(scenario, sim: dict):
-    """The executor for ``sim=kinematic`` or ``sim=sixdof``."""
+    """The executor for ``sim=kinematic`` (None: the planner's own) or ``sim=sixdof``.
+
+    The 6-DOF flies the 1/10 Navion resized to ``scenario.vehicle``; a vehicle it cannot fly
+    raises ``ParameterError`` naming the key and the range that works (:mod:`.flyable`).
+    """
     if sim["kind"] == "sixdof":
-        from .sixdof.sim import SixDofAircraft
+        from .flyable import build_aircraft
 
         st = scenario.settings
-        return SixDofAircraft(
-            speed_m_s=scenario.vehicle.speed_m_s,
+        return build_aircraft(
+            scenario.vehicle,
             altitude_m=float(sim["altitude_m"]),
             tau_s=st.tau_s if st.planner == "rhc" else st.guidance_s,
             dt_int_s=float(sim["dt_int_s"]),

@@ -41,6 +41,8 @@ class VehicleConf:
     span_m: float = Vehicle.span_m
     cd0: float = Vehicle.cd0
     air_density_kg_m3: float = Vehicle.air_density_kg_m3
+    level_power_w: float = Vehicle.level_power_w  # power.law=simplified|polar, at speed_m_s
+    propeller_efficiency: float = Vehicle.propeller_efficiency  # power.law=airframe
 
 
 @dataclass
@@ -53,7 +55,6 @@ class BatteryConf:
     capacity_mah: float = Battery.capacity_mah
     voltage_v: float = Battery.voltage_v
     motor_efficiency: float = Battery.motor_efficiency
-    endurance_s: float = Battery.endurance_s
 
 
 @dataclass
@@ -107,7 +108,7 @@ class ConstraintConf:
 @dataclass
 class PowerConf:
     mode: str = MISSING
-    law: str = _P.power_law
+    law: str = _P.power_law  # simplified, polar or airframe
 
 
 @dataclass

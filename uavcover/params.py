@@ -32,18 +32,43 @@ def _require(ok: bool, name: str, allowed: str, value: object) -> None:
         raise ParameterError(f"{name}={value!r}: must be {allowed}")
 
 
+PAPER_LEVEL_POWER_W = 2200.0 / 1000.0 * 3600.0 * 11.1 * 0.9 / 420.0
+"""Straight-and-level power of the paper's vehicle at v [W]: 188.383 W.
+
+The paper gives no power; it states the battery (Table 1: 2200 mAh, 11.1 V, motor
+efficiency 0.9, so E_total = 2.2 Ah x 11.1 V x 3600 s/h x 0.9 = 79,120.8 J) and that the
+mission lasts 420 s (Sec. 5.3.3). The power that drains E_total in 420 s of level flight,
+E_total / 420 s = 188.383 W, is the vehicle's level-flight power the paper's laws imply. It is
+derived once, here, from those numbers and is a property of the vehicle: a larger battery
+then flies longer. It is drawn from E_total, the energy the motor delivers (net of the motor
+efficiency); the battery's own electric power is 188.383 / 0.9 = 209.3 W.
+"""
+
+PROPELLER_EFFICIENCY = 0.65
+"""Propeller efficiency T v / P_shaft of a small fixed-pitch propeller at cruise [-].
+
+Chosen, not from the paper: wind-tunnel tests of 79 small (9-11 in) UAV propellers (Brandt &
+Selig, AIAA 2011-1255) peak at 0.5-0.75 at their best advance ratio; 0.65 sits in the middle.
+Only ``power.law=airframe`` uses it.
+"""
+
+
 @dataclass(frozen=True)
 class Vehicle:
-    """The fixed-wing UAV: Table 1 plus the 1/10-scale Navion used for the drag polar.
+    """The fixed-wing UAV: Table 1 plus the 1/10-scale Navion (airframe and its drag).
 
     Attributes
     ----------
     speed_m_s : constant airspeed v [m/s], derived from 598,100 m^2 / (2 r * 420 s).
     n_max : maximum load factor in a sustained turn [-], Table 1.
     oswald_e : Oswald efficiency e [-], Table 1.
-    mass_kg, wing_area_m2, span_m, cd0 : 1/10-scale Navion (Nelson, scaled); only the
-        general drag polar (``power.law=polar``) uses them.
+    mass_kg, wing_area_m2, span_m, cd0 : 1/10-scale Navion (Nelson, scaled); the drag polar
+        (``power.law=polar|airframe``) and the 6-DOF airframe use them.
     air_density_kg_m3 : ISA density at 121.92 m [kg/m^3].
+    level_power_w : straight-and-level power at v drawn from the usable energy [W], the power
+        ``power.law=simplified|polar`` scale with the load factor; default
+        ``PAPER_LEVEL_POWER_W``. ``power.law=airframe`` computes its own from the drag.
+    propeller_efficiency : thrust power over shaft power [-] (``power.law=airframe``).
     """
 
     speed_m_s: float = 14.2405
@@ -54,6 +79,8 @@ class Vehicle:
     span_m: float = 1.018
     cd0: float = 0.05
     air_density_kg_m3: float = 1.2107
+    level_power_w: float = PAPER_LEVEL_POWER_W
+    propeller_efficiency: float = PROPELLER_EFFICIENCY
 
     def __post_init__(self) -> None:
         _require(self.speed_m_s > 0, "vehicle.speed_m_s", "> 0 [m/s]", self.speed_m_s)
@@ -62,6 +89,13 @@ class Vehicle:
         for name in ("mass_kg", "wing_area_m2", "span_m", "cd0", "air_density_kg_m3"):
             value = getattr(self, name)
             _require(value > 0, f"vehicle.{name}", "> 0", value)
+        _require(self.level_power_w > 0, "vehicle.level_power_w", "> 0 [W]", self.level_power_w)
+        _require(
+            0 < self.propeller_efficiency <= 1,
+            "vehicle.propeller_efficiency",
+            "in (0, 1]",
+            self.propeller_efficiency,
+        )
 
     @property
     def omega_max_rad_s(self) -> float:
@@ -96,21 +130,21 @@ class Sensor:
 
 @dataclass(frozen=True)
 class Battery:
-    """Battery of Table 1 and the calibration of the energy model.
+    """Battery of Table 1: what it stores and how much of it the motor delivers.
 
     Attributes
     ----------
     capacity_mah : electric charge [mAh], Table 1.
     voltage_v : nominal voltage [V], Table 1.
     motor_efficiency : fraction of battery energy delivered as propulsive power, Table 1.
-    endurance_s : straight-and-level endurance the energy model is calibrated to [s]:
-        the paper's 420 s (Section 5.3.3), PAPER-NOTES 3.2.
+
+    Endurance is ``usable_energy_j`` over the vehicle's power (``energy.PowerModel``), so it
+    grows in proportion to each of the three.
     """
 
     capacity_mah: float = 2200.0
     voltage_v: float = 11.1
     motor_efficiency: float = 0.9
-    endurance_s: float = 420.0
 
     def __post_init__(self) -> None:
         _require(self.capacity_mah > 0, "battery.capacity_mah", "> 0 [mAh]", self.capacity_mah)
@@ -121,26 +155,27 @@ class Battery:
             "in (0, 1]",
             self.motor_efficiency,
         )
-        _require(self.endurance_s > 0, "battery.endurance_s", "> 0 [s]", self.endurance_s)
+
+    @property
+    def stored_energy_j(self) -> float:
+        """Charge times voltage [J] (87,912 J for Table 1)."""
+        return self.capacity_mah / 1000.0 * 3600.0 * self.voltage_v
 
     @property
     def usable_energy_j(self) -> float:
         """E_total = capacity * voltage * motor efficiency [J] (79,120.8 J for Table 1)."""
-        return self.capacity_mah / 1000.0 * 3600.0 * self.voltage_v * self.motor_efficiency
-
-    @property
-    def level_power_w(self) -> float:
-        """Calibrated straight-and-level power E_total / endurance [W] (188.38 W)."""
-        return self.usable_energy_j / self.endurance_s
+        return self.stored_energy_j * self.motor_efficiency
 
 
 @dataclass(frozen=True)
 class Pose:
-    """A planar vehicle state z = (x, y, psi) of eq. (1): [m], [m], [rad]."""
+    """A planar vehicle state z = (x, y, psi) of eq. (1): [m], [m], [rad], and the turn rate
+    the vehicle is flying at [rad/s] (what a command with roll-in starts from)."""
 
     x_m: float
     y_m: float
     psi_rad: float = 0.0
+    omega_rad_s: float = 0.0
 
 
 def paper_square_wkt() -> str:
@@ -169,7 +204,8 @@ class PlannerSettings:
     constraint : "energy" (eqs. 10, 12) or "time" (eqs. 9, 11).
     duration_s : T_f of the time constraint [s].
     power_mode : "maneuver" (power at the step's load factor) or "constant" (level power).
-    power_law : "simplified" (eq. 14, second line) or "polar" (eq. 14, first line).
+    power_law : "simplified" (eq. 14, second line), "polar" (eq. 14, first line, scaled to
+        the level power) or "airframe" (the airframe's drag polar, through the propeller).
     exit_reserve : the path t_exit / t_safe assume: "straight" (the paper's direct path) or
         "dubins" (turn, then straight, at the rate bound: the heading-aware reserve).
     planner : "rhc" (the paper's), "boustrophedon" or "spiral" (survey patterns).
@@ -214,7 +250,7 @@ class PlannerSettings:
         _choice(self.optimizer, "optimizer", ("fminbnd", "global"))
         _choice(self.constraint, "constraint", ("energy", "time"))
         _choice(self.power_mode, "power", ("maneuver", "constant"))
-        _choice(self.power_law, "power.law", ("simplified", "polar"))
+        _choice(self.power_law, "power.law", ("simplified", "polar", "airframe"))
         _choice(self.planner, "planner", ("rhc", "boustrophedon", "spiral"))
         _choice(self.exit_reserve, "exit_reserve", ("straight", "dubins"))
         _require(self.guidance_s > 0, "planner.guidance_s", "> 0 [s]", self.guidance_s)

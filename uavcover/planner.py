@@ -19,7 +19,7 @@ from scipy.optimize import minimize_scalar
 from .coverage import QUAD_SEGS, CoverageMap, Window, check_region, parse_region
 from .dubins import to_point_length
 from .energy import PowerModel, drain
-from .kinematics import load_factor, propagate
+from .kinematics import TurnModel, load_factor
 from .objective import Outcome, area_term, performance_index, priority
 from .params import ParameterError, Pose, Scenario
 from .result import MissionResult, StepRecord
@@ -36,10 +36,12 @@ class Executor(Protocol):
 
 
 class KinematicExecutor:
-    """Flies eqs. (5h)-(5i) exactly as the planner predicts them (``sim=kinematic``)."""
+    """Flies the planner's own 3-DOF model exactly as the planner predicts it (``sim=kinematic``):
+    eqs. (5h)-(5i), with the turn model's roll-in if it has one (by default it has none)."""
 
-    def __init__(self, speed_m_s: float) -> None:
+    def __init__(self, speed_m_s: float, turn_model: TurnModel | None = None) -> None:
         self.speed_m_s = speed_m_s
+        self.turn_model = turn_model if turn_model is not None else TurnModel(speed_m_s)
         self.pose = Pose(0.0, 0.0, 0.0)
 
     def start(self, x_m: float, y_m: float, psi_rad: float) -> None:
@@ -48,15 +50,17 @@ class KinematicExecutor:
     def fly(self, omega_rad_s: float, tau_s: float, dt_s: float) -> dict[str, np.ndarray]:
         steps = int(round(tau_s / dt_s))
         p = self.pose
-        x, y, psi = propagate(p.x_m, p.y_m, p.psi_rad, omega_rad_s, self.speed_m_s, dt_s, steps)
-        self.pose = Pose(float(x[-1]), float(y[-1]), float(psi[-1]))
-        n = np.full(steps, float(load_factor(omega_rad_s, self.speed_m_s)))
+        x, y, psi, w = self.turn_model.propagate(
+            p.x_m, p.y_m, p.psi_rad, omega_rad_s, dt_s, steps, p.omega_rad_s
+        )
+        self.pose = Pose(float(x[-1]), float(y[-1]), float(psi[-1]), float(w[-1]))
         return {
             "t_s": dt_s * np.arange(1, steps + 1),
             "x_m": x,
             "y_m": y,
             "psi_rad": psi,
-            "load_factor": n,
+            "load_factor": np.asarray(load_factor(w, self.speed_m_s), dtype=float),
+            "omega_ref_rad_s": w,
         }
 
 
@@ -77,9 +81,12 @@ class Decision:
 class Planner:
     """One receding-horizon step, ``decide(state, ...) -> Decision`` (eqs. 4-15)."""
 
-    def __init__(self, scenario: Scenario, coverage: CoverageMap) -> None:
+    def __init__(
+        self, scenario: Scenario, coverage: CoverageMap, turn_model: TurnModel | None = None
+    ) -> None:
         s = scenario.settings
         self.scenario = scenario
+        self.turn = turn_model if turn_model is not None else TurnModel(scenario.vehicle.speed_m_s)
         self.coverage = coverage
         self.step_s = s.tau_s
         self.speed = scenario.vehicle.speed_m_s
@@ -108,8 +115,8 @@ class Planner:
         centroid: tuple[float, float] | None,
     ) -> tuple[float, Outcome, tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """J of one candidate turn rate, with its outcome and predicted path."""
-        x, y, psi = propagate(
-            state.x_m, state.y_m, state.psi_rad, omega, self.speed, self.dt, self.steps
+        x, y, psi, _ = self.turn.propagate(
+            state.x_m, state.y_m, state.psi_rad, omega, self.dt, self.steps, state.omega_rad_s
         )
         px = np.concatenate(([state.x_m], x))
         py = np.concatenate(([state.y_m], y))
@@ -234,14 +241,15 @@ def build_no_fly(scenario: Scenario):
     return check_region(parse_region(scenario.no_fly_wkt, "no_fly"), "no_fly")
 
 
-def make_planner(scenario: Scenario, coverage: CoverageMap):
-    """The step planner of ``planner=``: the paper's receding horizon, or a survey pattern."""
+def make_planner(scenario: Scenario, coverage: CoverageMap, turn_model: TurnModel | None = None):
+    """The step planner of ``planner=``: the paper's receding horizon, or a survey pattern;
+    both predict with ``turn_model`` (the executor's)."""
     kind = scenario.settings.planner
     if kind == "rhc":
-        return Planner(scenario, coverage)
+        return Planner(scenario, coverage, turn_model)
     from .patterns import PatternPlanner
 
-    return PatternPlanner(scenario, coverage)
+    return PatternPlanner(scenario, coverage, turn_model)
 
 
 def run_mission(
@@ -258,10 +266,10 @@ def run_mission(
     s = scenario.settings
     region = build_region(scenario)
     coverage = CoverageMap(region, scenario.sensor.radius_m)
-    planner = planner or make_planner(scenario, coverage)
+    executor = executor or KinematicExecutor(scenario.vehicle.speed_m_s)
+    planner = planner or make_planner(scenario, coverage, executor.turn_model)
     power = PowerModel.build(scenario.vehicle, scenario.battery, s.power_mode, s.power_law)
     airspace = Airspace.build(scenario)
-    executor = executor or KinematicExecutor(scenario.vehicle.speed_m_s)
     e = scenario.entry
     executor.start(e.x_m, e.y_m, e.psi_rad)
     r = scenario.sensor.radius_m
@@ -281,13 +289,18 @@ def run_mission(
             break
         decision = planner.decide(state, energy, t)
         flight = executor.fly(decision.omega_rad_s, planner.step_s, s.dt_s)
-        left, n = drain(energy, power.power_w(flight["load_factor"]), s.dt_s)
+        left, n = drain(energy, power.flight_power_w(flight), s.dt_s)
         if n < len(flight["t_s"]):
             reason = "energy"
         if s.constraint == "time":
             within = int(np.searchsorted(t + flight["t_s"], s.duration_s + 1e-9, side="right"))
             if within < n:
                 n, reason = within, "time"
+        stall = getattr(executor, "alpha_stall_rad", None)
+        if stall is not None and "alpha_peak_rad" in flight:
+            over = np.flatnonzero(flight["alpha_peak_rad"][:n] > stall)
+            if over.size:  # the wing stalls: the mission ends there
+                n, reason = int(over[0]) + 1, "stall"
         homing = homing or decision.priority == 0.0
         if homing:
             d = np.hypot(
@@ -328,8 +341,10 @@ def run_mission(
         )
         t += float(flight["t_s"][n - 1])
         energy = float(left[n - 1])
-        state = Pose(float(fx[-1]), float(fy[-1]), float(flight["psi_rad"][n - 1]))
-        if reason in ("energy", "time", "exit"):
+        rates = flight.get("omega_ref_rad_s")
+        omega_now = decision.omega_rad_s if rates is None else float(rates[n - 1])
+        state = Pose(float(fx[-1]), float(fy[-1]), float(flight["psi_rad"][n - 1]), omega_now)
+        if reason in ("energy", "time", "exit", "stall"):
             break
     trajectory = {name: np.concatenate(parts) for name, parts in columns.items()}
     return MissionResult(

@@ -66,7 +66,10 @@ P_THR_RATE = 38
 P_T_MAX = 39
 P_AERO_ON = 40
 P_THRUST_ON = 41
-N_PARAMS = 42
+P_CDMIN = 42
+P_CLMIND = 43
+P_KIND = 44
+N_PARAMS = 45
 
 # Full-scale Navion, SI (Nelson appendix B; PAPER-NOTES section 5).
 _FULL_SCALE = dict(
@@ -90,6 +93,11 @@ class NavionAirframe:
     p b / 2V, q c / 2V, r b / 2V and alpha_dot c / 2V.  Lateral-directional derivatives are in
     stability axes.
 
+    Drag is the parabolic polar C_D = C_Dmin + K (C_L - C_L,minD)^2 (:meth:`drag_coefficient`)
+    with K = 1 / (pi AR e) (``oswald_e``: Table 1's 1) and C_Dmin, C_L,minD set so that at
+    Nelson's reference condition (C_L = CL0 at alpha = 0) it gives Nelson's C_D = CD0 and
+    dC_D/dalpha = CD_alpha.  The 6-DOF and ``power.law=airframe`` both use it.
+
     ``aero_on`` / ``thrust_on`` switch the aerodynamic forces and moments / the thrust off
     (for analytic checks such as free fall).
     """
@@ -111,6 +119,7 @@ class NavionAirframe:
     CL_de: float = 0.355
     CD0: float = 0.05
     CD_alpha: float = 0.33
+    oswald_e: float = 1.0
     Cm0: float = 0.0
     Cm_alpha: float = -0.683
     Cm_q: float = -9.96
@@ -143,6 +152,10 @@ class NavionAirframe:
     # Propulsion: thrust along body x = throttle [0, 1] x max_thrust_N.
     max_thrust_N: float = 2.7
 
+    # Stall: Nelson's linear lift has none; beyond this angle of attack the wing is taken as
+    # stalled (CL0 + CL_alpha * 14 deg = 1.5, about the clean CL_max of a light aircraft).
+    alpha_stall_rad: float = math.radians(14.0)
+
     aero_on: bool = True
     thrust_on: bool = True
 
@@ -173,6 +186,60 @@ class NavionAirframe:
             Ixz_kg_m2=self.Ixz_kg_m2 * k**5,
             max_thrust_N=self.max_thrust_N * k**3,
         )
+
+    @classmethod
+    def from_vehicle(cls, vehicle) -> NavionAirframe:
+        """The 1/10 Navion resized to a ``uavcover.params.Vehicle`` (any object with its fields).
+
+        Mass, wing area, span, C_D0 and Oswald e are the vehicle's.  The chord keeps the
+        Navion's ratio to the mean geometric chord S / b; the inertias scale with mass times
+        S / S_Navion (radii of gyration that follow the geometric scale sqrt(S)); the maximum
+        thrust scales with the mass (the Navion's thrust-to-weight ratio).  The
+        non-dimensional derivatives and the actuators stay the Navion's.  The default vehicle
+        gives exactly ``NavionAirframe()``.
+        """
+        base = cls()
+        mass_ratio = vehicle.mass_kg / base.mass_kg
+        area_ratio = vehicle.wing_area_m2 / base.wing_area_m2
+        chord_ratio = (vehicle.wing_area_m2 / vehicle.span_m) / (base.wing_area_m2 / base.span_m)
+        inertia = mass_ratio * area_ratio
+        return dataclasses.replace(
+            base,
+            mass_kg=float(vehicle.mass_kg),
+            wing_area_m2=float(vehicle.wing_area_m2),
+            span_m=float(vehicle.span_m),
+            chord_m=base.chord_m * chord_ratio,
+            Ixx_kg_m2=base.Ixx_kg_m2 * inertia,
+            Iyy_kg_m2=base.Iyy_kg_m2 * inertia,
+            Izz_kg_m2=base.Izz_kg_m2 * inertia,
+            Ixz_kg_m2=base.Ixz_kg_m2 * inertia,
+            CD0=float(vehicle.cd0),
+            oswald_e=float(vehicle.oswald_e),
+            max_thrust_N=base.max_thrust_N * mass_ratio,
+        )
+
+    @property
+    def induced_drag_factor(self) -> float:
+        """K = 1 / (pi AR e) of the drag polar [-] (0.0525 for the 1/10 Navion)."""
+        return 1.0 / (math.pi * self.aspect_ratio * self.oswald_e)
+
+    @property
+    def cl_min_drag(self) -> float:
+        """C_L,minD: lift coefficient of least drag [-].
+
+        From dC_D/dC_L = 2 K (CL0 - C_L,minD) = CD_alpha / CL_alpha at the reference
+        condition: C_L,minD = CL0 - CD_alpha / (2 K CL_alpha) (-0.298 for the Navion).
+        """
+        return self.CL0 - self.CD_alpha / (2.0 * self.induced_drag_factor * self.CL_alpha)
+
+    @property
+    def cd_min(self) -> float:
+        """C_Dmin: the polar's least drag coefficient, CD0 - K (CL0 - C_L,minD)^2 [-] (0.0237)."""
+        return self.CD0 - self.induced_drag_factor * (self.CL0 - self.cl_min_drag) ** 2
+
+    def drag_coefficient(self, cl):
+        """C_D = C_Dmin + K (C_L - C_L,minD)^2 at lift coefficient ``cl`` (float or array)."""
+        return self.cd_min + self.induced_drag_factor * (cl - self.cl_min_drag) ** 2
 
     def with_(self, **changes: float | bool) -> NavionAirframe:
         """A copy with some fields changed (e.g. ``with_(aero_on=False)``)."""
@@ -233,4 +300,7 @@ class NavionAirframe:
         p[P_T_MAX] = self.max_thrust_N
         p[P_AERO_ON] = 1.0 if self.aero_on else 0.0
         p[P_THRUST_ON] = 1.0 if self.thrust_on else 0.0
+        p[P_CDMIN] = self.cd_min
+        p[P_CLMIND] = self.cl_min_drag
+        p[P_KIND] = self.induced_drag_factor
         return p

@@ -26,14 +26,14 @@ from .airframe import (
     P_AERO_ON,
     P_B,
     P_C,
-    P_CD0,
-    P_CDA,
+    P_CDMIN,
     P_CL0,
     P_CLA,
     P_CLB,
     P_CLDA,
     P_CLDE,
     P_CLDR,
+    P_CLMIND,
     P_CLP,
     P_CLQ,
     P_CLR,
@@ -54,6 +54,7 @@ from .airframe import (
     P_JXZ,
     P_JY,
     P_JZ,
+    P_KIND,
     P_MASS,
     P_S,
     P_T_MAX,
@@ -134,7 +135,8 @@ def _derivatives_into(x, u, prm, out):
         half_v = 0.5 / vt
         c_hat = prm[P_C] * half_v
         cl = prm[P_CL0] + prm[P_CLA] * alpha + prm[P_CLQ] * q * c_hat + prm[P_CLDE] * u[U_DE]
-        cd = prm[P_CD0] + prm[P_CDA] * alpha
+        # Parabolic polar through Nelson's CD0, CD_alpha at CL0 (NavionAirframe.drag_coefficient).
+        cd = prm[P_CDMIN] + prm[P_KIND] * (cl - prm[P_CLMIND]) ** 2
         cy = prm[P_CYB] * beta + prm[P_CYDR] * u[U_DR]
         sa = math.sin(alpha)
         ca = math.cos(alpha)
