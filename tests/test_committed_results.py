@@ -19,7 +19,9 @@ FIGURES = [
     "energy_left_j",
     "distance_flown_m",
     "steps",
-    "max_tracking_error_pct",
+    "tracking_error_pct",
+    "tracking_error_final_distance_pct",
+    "tracking_error_open_loop_pct",
     "no_fly_violation_m",
 ]
 

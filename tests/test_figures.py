@@ -27,7 +27,14 @@ from figures import (  # noqa: E402
     make_all,
     table1,
 )
-from uavcover.params import PAPER_SQUARE_SIDE_M, Battery, Sensor, Vehicle  # noqa: E402
+from uavcover import tracking  # noqa: E402
+from uavcover.params import (  # noqa: E402
+    PAPER_SQUARE_SIDE_M,
+    Battery,
+    PlannerSettings,
+    Sensor,
+    Vehicle,
+)
 
 TAUS = (2.0, 3.0)
 FAILED_VALUE = 999.0
@@ -70,7 +77,9 @@ def run_row(experiment: str, settings: dict, tau: float, i: int, ok: bool) -> di
         "coverage_pct": 40.0 + 5 * i + tau,
         "exit_distance_m": 100.0 + 10 * i + tau,
         "duration_s": 420.0 if settings.get("power") == "constant" else 380.0 - tau,
-        "max_tracking_error_pct": 0.1 + 0.01 * tau,
+        "tracking_error_pct": 0.1 + 0.01 * tau,
+        "tracking_error_final_distance_pct": 0.03 + 0.001 * tau,
+        "tracking_error_open_loop_pct": 0.5 + 0.1 * tau,
     }
     if not ok:
         metrics = dict.fromkeys(metrics, FAILED_VALUE)
@@ -143,7 +152,12 @@ def results(tmp_path_factory) -> Path:
         "exit_distance_m": 190.0,
         "exit_x_m": 10.0,
         "exit_y_m": 190.0,
-        "max_tracking_error_pct": 100 * 0.5 / 180.0,
+        "speed_m_s": 10.0,
+        "dt_s": 1.0,
+        # the three readings of the straight pass below (see test_fig11_...)
+        "tracking_error_pct": 100 * 0.5 / 10.0,
+        "tracking_error_final_distance_pct": 100 * 0.5 / 180.0,
+        "tracking_error_open_loop_pct": 0.0,
     }
     (root / "fig10_11_tau6_summary.json").write_text(json.dumps(summary))
     return root
@@ -206,13 +220,32 @@ def test_fig10_planned_path_starts_each_step_from_the_flown_state(results):
         assert (piece[1:, 1] == 100.5).all()
 
 
-def test_fig11_tracking_error_is_percent_of_distance_flown(results, tmp_path):
+def test_fig11_tracking_error_is_percent_of_distance_travelled_so_far(results, tmp_path):
     output = fig11.main(["--results", str(results), "--out", str(tmp_path)])
     assert_written(output.files)
     data = output.data
     assert data["distance_flown_m"].iat[0] == pytest.approx(180.0)
-    assert data["error_pct"].max() == pytest.approx(100 * 0.5 / 180.0)
-    assert data["error_pct"].min() == 0.0  # the entry row
+    # 10 m per sample, the plan 0.5 m to the left from sample 1 on
+    assert np.allclose(data["distance_m"], 10.0 * np.arange(19))
+    assert np.allclose(data["error_m"], np.r_[0.0, np.full(18, 0.5)])
+    floor = tracking.MIN_DISTANCE_M
+    travelled = np.maximum(10.0 * np.arange(1, 19), floor)
+    assert np.allclose(data["error_pct"].iloc[1:], 100 * 0.5 / travelled)
+    assert data["error_pct"].max() == pytest.approx(100 * 0.5 / floor)  # over the first 100 m
+    assert data["error_pct"].iat[0] == 0.0  # the entry row
+
+
+def test_fig11_warns_on_a_sweep_csv_without_the_tracking_column(results, tmp_path, caplog):
+    old = tmp_path / "old"
+    old.mkdir()
+    for f in results.glob("fig10_11*"):
+        (old / f.name).write_bytes(f.read_bytes())
+    frame = pd.read_csv(old / "fig10_11.csv")
+    frame.drop(columns=["tracking_error_pct"]).to_csv(old / "fig10_11.csv", index=False)
+    with caplog.at_level(logging.WARNING, logger="figures"):
+        output = fig11.make(old, tmp_path / "out")
+    assert_written(output.files)
+    assert "no tracking_error_pct column" in caplog.text
 
 
 def test_table1_matches_params(tmp_path):
@@ -236,9 +269,10 @@ def test_table1_matches_params(tmp_path):
     assert value["speed v"] == pytest.approx(vehicle.speed_m_s)
     assert value["usable energy E_total"] == pytest.approx(battery.usable_energy_j)
     assert value["usable energy E_total"] == pytest.approx(79_120.8)
-    assert value["level-flight power P_level"] == pytest.approx(battery.level_power_w)
+    assert value["level-flight power P_level"] == pytest.approx(vehicle.level_power_w)
+    assert value["level-flight power P_level"] == pytest.approx(battery.usable_energy_j / 420.0)
     assert value["region side"] == pytest.approx(PAPER_SQUARE_SIDE_M)
-    assert value["nominal mission duration T_f"] == pytest.approx(battery.endurance_s)
+    assert value["nominal mission duration T_f"] == pytest.approx(PlannerSettings().duration_s)
     md = (tmp_path / "table1.md").read_text()
     assert md.count("\n| ") == len(written) + 1  # header and one line per quantity
     assert f"| {vehicle.omega_max_rad_s:.6g} | rad/s |" in md

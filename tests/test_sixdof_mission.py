@@ -25,8 +25,11 @@ def test_altitude_and_airspeed_are_held_through_the_mission(mission):
     assert np.abs(tr["airspeed_m_s"] - mission.scenario.vehicle.speed_m_s).max() <= 0.5
 
 
-def test_tracking_error_is_at_most_one_percent(mission):
-    assert mission.summary()["max_tracking_error_pct"] <= 1.0
+def test_tracking_error_is_within_the_papers_worst_case(mission):
+    # Fig. 11: the paper's reading (A) at most 0.35 % (Sec. 5.2); B never exceeds A
+    summary = mission.summary()
+    assert summary["tracking_error_pct"] <= 0.35
+    assert summary["tracking_error_final_distance_pct"] <= summary["tracking_error_pct"]
 
 
 def test_each_step_is_planned_from_the_flown_state(mission):

@@ -14,6 +14,8 @@ from matplotlib.patches import PathPatch  # noqa: E402
 from matplotlib.path import Path as MplPath  # noqa: E402
 from shapely.geometry.base import BaseGeometry  # noqa: E402
 
+from . import tracking  # noqa: E402
+
 
 def _polygons(geom: BaseGeometry):
     if geom.is_empty:
@@ -118,17 +120,43 @@ def plot_mission(
 
 
 def plot_tracking(frame: pd.DataFrame, summary: dict, path: Path) -> None:
-    """Write tracking.png: planned-vs-flown distance as % of the distance flown (Fig. 11)."""
-    err = np.hypot(frame["x_plan_m"] - frame["x_m"], frame["y_plan_m"] - frame["y_m"])
-    flown = summary["distance_flown_m"]
-    pct = 100.0 * err / flown if flown > 0 else err * 0
+    """Write tracking.png: Fig. 11's tracking error (reading A of ``tracking``) over time.
+
+    The planned-vs-flown distance as % of the distance travelled so far, its maximum marked,
+    the paper's 0.35 %, and the maxima of readings B and C from ``summary`` when present.
+    """
+    error = tracking.tracking_error(
+        frame["x_m"].to_numpy(float),
+        frame["y_m"].to_numpy(float),
+        frame["x_plan_m"].to_numpy(float),
+        frame["y_plan_m"].to_numpy(float),
+    )
+    t, pct = frame["t_s"].to_numpy(float), error.pct
     fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
-    ax.plot(frame["t_s"], pct, lw=1.0, label="6-DOF vs 3-DOF plan")
-    i = int(np.argmax(pct.to_numpy()))
-    ax.plot(frame["t_s"].iloc[i], pct.iloc[i], "ro", label=f"max {pct.iloc[i]:.3f} %")
+    ax.plot(t, pct, lw=1.0, label="6-DOF vs 3-DOF plan")
+    if np.isfinite(pct).any():
+        i = int(np.nanargmax(pct))
+        ax.plot(t[i], pct[i], "ro", label=f"max {pct[i]:.3f} % at t = {t[i]:.1f} s")
     ax.axhline(0.35, ls="--", color="gray", lw=1.0, label="paper's worst, 0.35 %")
+    others = []
+    if tracking.KEY_FINAL_DISTANCE in summary:
+        others.append(f"÷ final distance: {summary[tracking.KEY_FINAL_DISTANCE]:.3f} %")
+    if tracking.KEY_OPEN_LOOP in summary:
+        others.append(f"open-loop plan: {summary[tracking.KEY_OPEN_LOOP]:.3f} %")
+    if others:
+        ax.text(
+            0.02,
+            0.97,
+            "other readings (max):\n" + "\n".join(others),
+            transform=ax.transAxes,
+            va="top",
+            fontsize=8,
+            bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.9},
+        )
+    top = max(float(np.nanmax(pct)) if np.isfinite(pct).any() else 0.0, 0.35)
+    ax.set_ylim(0, 1.25 * top)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("tracking error [% of distance flown]")
+    ax.set_ylabel("tracking error [% of distance travelled so far]")
     ax.set_title(f"Tracking error, tau = {summary['tau_s']:g} s (as the paper's Fig. 11)")
     ax.legend(loc="upper right", fontsize=8)
     fig.savefig(path, dpi=110)

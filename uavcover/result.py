@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 from shapely.geometry.base import BaseGeometry
 
+from . import tracking
 from .coverage import sweep
 from .params import Scenario
 
@@ -149,7 +150,41 @@ class MissionResult:
             "wall_time_s": self.wall_time_s,
         }
         if "x_plan_m" in tr and flown > 0:
-            err = np.hypot(tr["x_plan_m"] - tr["x_m"], tr["y_plan_m"] - tr["y_m"])
-            out["max_tracking_error_pct"] = 100.0 * float(err.max()) / flown
+            # Fig. 11's readings A (the paper's), B and C: docs/reproduction.md, tracking.py
+            out.update(
+                tracking.summary(
+                    x,
+                    y,
+                    np.concatenate(([sc.entry.x_m], tr["x_plan_m"])),
+                    np.concatenate(([sc.entry.y_m], tr["y_plan_m"])),
+                    # the rates the planner's turn model flies (roll-in included, if any)
+                    np.concatenate(([np.nan], tr.get("omega_ref_rad_s", tr["omega_cmd_rad_s"]))),
+                    sc.entry.psi_rad,
+                    sc.vehicle.speed_m_s,
+                    st.dt_s,
+                )
+            )
+        out.update(envelope(tr, sc.vehicle.n_max, st.dt_s))
         out.update(self.labels)
         return out
+
+
+def envelope(trajectory: dict[str, np.ndarray], n_max: float, dt_s: float) -> dict:
+    """The flight envelope a mission used: largest load factor, |bank| and angle of attack,
+    and the time spent above ``n_max`` (from the 6-DOF's per-sample peaks when it has them;
+    the 3-DOF's bank is that of a level coordinated turn at its load factor)."""
+    n = trajectory.get("load_factor_peak", trajectory.get("load_factor"))
+    if n is None or not len(n):
+        return {}
+    if "bank_peak_rad" in trajectory:
+        bank = np.abs(trajectory["bank_peak_rad"])
+    else:
+        bank = np.arccos(1.0 / np.maximum(np.asarray(n, dtype=float), 1.0))
+    out = {
+        "max_load_factor": float(np.max(n)),
+        "max_bank_deg": float(np.degrees(np.max(bank))),
+        "time_above_n_max_s": float(np.count_nonzero(np.asarray(n) > n_max) * dt_s),
+    }
+    if "alpha_peak_rad" in trajectory:
+        out["max_alpha_deg"] = float(np.degrees(np.max(trajectory["alpha_peak_rad"])))
+    return out
