@@ -3,8 +3,8 @@
 
 Reads ``results/fig10_11_tau6_trajectory.csv`` and ``results/fig10_11_tau6_summary.json``.
 The covered area is the flown path buffered by the camera radius, clipped to the region
-(PAPER-NOTES 3.10); the planned path is drawn step by step, each piece starting from the
-flown state it was planned from.
+(docs/reproduction.md, reading 10); the planned path is drawn step by step, each piece
+starting from the flown state it was planned from.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Held fixed (Sec. 5.3.1): no decision term, time constraint (T_f = 420 s), constant power.
 Beside the paper's range +-0.3142 rad/s, the eq. (3) range +-0.770 rad/s is an extra series
-(PAPER-NOTES 3.1). Reads ``results/fig12.csv``.
+(docs/reproduction.md, reading 1). Reads ``results/fig12.csv``.
 """
 
 from __future__ import annotations

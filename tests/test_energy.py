@@ -35,7 +35,7 @@ def test_polar_ratio_matches_eq14_first_line():
     model = PowerModel.build(v, Battery(), "maneuver", "polar")
     expected = aero_power_w(v, 1.5, "polar") / aero_power_w(v, 1.0, "polar")
     assert model.power_w(1.5) / model.power_w(1.0) == pytest.approx(expected)
-    assert expected == pytest.approx(1.33, abs=0.01)  # PAPER-NOTES 3.3
+    assert expected == pytest.approx(1.33, abs=0.01)  # docs/reproduction.md, reading 3
     assert 0.0 < polar_induced_ratio(v) < 3.0
 
 

@@ -48,7 +48,7 @@ def test_default_airframe_is_the_geometric_tenth_scale_navion():
 
 
 def test_isa_density_and_monotone():
-    # rho0 (1 - L h / T0)^(g / (R L) - 1) at 400 ft is 1.2107 kg/m^3 (PAPER-NOTES section 2).
+    # rho0 (1 - L h / T0)^(g / (R L) - 1) at 400 ft is 1.2107 kg/m^3 (ISA).
     assert isa_density(H) == pytest.approx(1.2107, abs=5e-5)
     assert isa_density(0.0) == pytest.approx(1.225)
     assert isa_density(1000.0) < isa_density(H) < isa_density(0.0)

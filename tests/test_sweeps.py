@@ -6,7 +6,14 @@ import pandas as pd
 import pytest
 from conftest import run_cli
 
-EXPERIMENTS = {"fig10_11": 1, "fig12": 3, "fig13": 2, "fig14_15": 2, "exit_reserve": 2}
+EXPERIMENTS = {
+    "fig10_11": 1,
+    "fig12": 3,
+    "fig13": 2,
+    "fig14_15": 2,
+    "exit_reserve": 2,
+    "airframe_power": 4,
+}
 """Distinct runs per tau of each experiment."""
 
 TINY = ["tau=2,3", "mission.max_steps=2"]

@@ -1,4 +1,6 @@
-"""Exact swept coverage on shapely: the path buffered by the camera radius (PAPER-NOTES 3.10).
+"""Exact swept coverage on shapely: the path buffered by the camera radius.
+
+See docs/reproduction.md, reading 10.
 
 The footprint seen along a path is the Minkowski sum of the path and the camera disc, i.e.
 the path buffered by r. It replaces the paper's union of sampled circles (polybool) and the

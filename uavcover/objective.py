@@ -2,7 +2,7 @@
 C of eqs. (11)-(12). Lower is better. Each piece is a small factory returning a callable,
 so a formulation (decision term or not, energy or time) is chosen once, not per call.
 
-Where the paper does not close, the readings of PAPER-NOTES 3.4, 3.5 and 3.8 are used:
+Where the paper does not close, the readings 4, 5 and 8 of docs/reproduction.md are used:
 eq. (8)'s second case is the *distance* to the centroid of the uncovered area; while S = 0
 the distance from the candidate's end to the exit is added so that J steers home; a
 candidate ending outside the region costs more than any inside one.
@@ -21,7 +21,8 @@ OVERRUN_COST = 1.0e7
 """Finite stand-in for C = infinity (eqs. 11-12): the step would overrun the budget."""
 
 OUTSIDE_COST = 1.0e9
-"""Cost floor of a candidate that ends outside the region (eqs. 6a-6b, PAPER-NOTES 3.8)."""
+"""Cost floor of a candidate that ends outside the region (eqs. 6a-6b; docs/reproduction.md,
+reading 8)."""
 
 NO_FLY_COST = 1.0e11
 """Cost floor of a candidate that enters a no-fly zone or ends too close to one to turn away."""

@@ -179,7 +179,8 @@ class Pose:
 
 
 def paper_square_wkt() -> str:
-    """The paper's region [10, 783.36] x [10, 783.36] m as WKT (PAPER-NOTES 1)."""
+    """The paper's region [10, 783.36] x [10, 783.36] m as WKT (Sec. 5: the square that holds
+    the entry and the exit at two of its corners)."""
     lo, hi = 10.0, 10.0 + PAPER_SQUARE_SIDE_M
     return f"POLYGON (({lo:g} {lo:g}, {hi:g} {lo:g}, {hi:g} {hi:g}, {lo:g} {hi:g}, {lo:g} {lo:g}))"
 

@@ -260,7 +260,7 @@ def run_mission(
     The paper's planner plans every tau on the 3-DOF; a pattern planner steers along its
     survey path. The mission ends when the budget is spent (the battery; also T_f under the
     time constraint) or when the vehicle, once it has turned home (S = 0), comes within the
-    capture radius of the exit (PAPER-NOTES 3.7).
+    capture radius of the exit (docs/reproduction.md, reading 7).
     """
     started = time.perf_counter()
     s = scenario.settings

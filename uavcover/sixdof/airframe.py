@@ -71,7 +71,7 @@ P_CLMIND = 43
 P_KIND = 44
 N_PARAMS = 45
 
-# Full-scale Navion, SI (Nelson appendix B; PAPER-NOTES section 5).
+# Full-scale Navion, SI (Nelson appendix B; docs/sixdof.md section 3 lists the numbers).
 _FULL_SCALE = dict(
     mass_kg=1247.0,
     wing_area_m2=17.09,
