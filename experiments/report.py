@@ -583,12 +583,14 @@ def envelope_section(results: Path) -> list[str]:
         f"Table 1's n_max = {n_max:g} allows a bank of {bank_limit - 2:.1f} deg in a level "
         f"turn; the targets are a load factor within n_max + 0.05 = {n_max + 0.05:.2f} and a "
         f"bank within {bank_limit:.1f} deg, peaks over every integration step "
-        "(docs/sixdof.md section 5). Time above n_max counts the steady turns at eq. (3)'s "
+        "(docs/sixdof.md section 5), altitude within 3 m, airspeed within 0.5 m/s and the "
+        "tracking error (A) within 0.35 %. Time above n_max counts the steady turns at eq. (3)'s "
         "bound, which fly at n = 1.48-1.53.",
         "",
         "| experiment | runs | max load factor | max bank [deg] | time above n_max [s] | "
-        "max alpha [deg] | max tracking error A [%] | within targets |",
-        "|---|---|---|---|---|---|---|---|",
+        "max alpha [deg] | max altitude error [m] | max airspeed error [m/s] | "
+        "max tracking error A [%] | within targets |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name in ENVELOPE_EXPERIMENTS:
         frame = load(results, name)
@@ -596,11 +598,13 @@ def envelope_section(results: Path) -> list[str]:
             continue
         six = frame[frame["sim"] == "sixdof"]
         n, bank = six["max_load_factor"].max(), six["max_bank_deg"].max()
-        ok = n <= n_max + 0.05 and bank <= bank_limit
+        dz, dv = six["max_altitude_error_m"].max(), six["max_airspeed_error_m_s"].max()
+        track = six["tracking_error_pct"].max()
+        ok = n <= n_max + 0.05 and bank <= bank_limit and dz <= 3 and dv <= 0.5 and track <= 0.35
         out.append(
             f"| {name} | {len(six)} | {n:.3f} | {bank:.1f} | "
             f"{six['time_above_n_max_s'].max():.1f} | {six['max_alpha_deg'].max():.1f} | "
-            f"{six['tracking_error_pct'].max():.3f} | {'yes' if ok else '**no**'} |"
+            f"{dz:.2f} | {dv:.2f} | {track:.3f} | {'yes' if ok else '**no**'} |"
         )
     return out + [""]
 

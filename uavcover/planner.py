@@ -357,6 +357,7 @@ def run_mission(
         wall_time_s=time.perf_counter() - started,
         no_fly_violation_m=no_fly_m,
         reference_xy=planner.reference_xy() if hasattr(planner, "reference_xy") else None,
+        altitude_m=getattr(executor, "altitude_m", None),
     )
 
 

@@ -56,6 +56,7 @@ class MissionResult:
     wall_time_s: float
     no_fly_violation_m: float = 0.0
     reference_xy: np.ndarray | None = None  # a pattern planner's survey path [m]
+    altitude_m: float | None = None  # the altitude the executor holds (6-DOF) [m]
     labels: dict[str, str] = field(default_factory=dict)
 
     @property
@@ -165,6 +166,11 @@ class MissionResult:
                 )
             )
         out.update(envelope(tr, sc.vehicle.n_max, st.dt_s))
+        if self.altitude_m is not None and "z_m" in tr and len(tr["z_m"]):
+            out["max_altitude_error_m"] = float(np.max(np.abs(tr["z_m"] - self.altitude_m)))
+            out["max_airspeed_error_m_s"] = float(
+                np.max(np.abs(tr["airspeed_m_s"] - sc.vehicle.speed_m_s))
+            )
         out.update(self.labels)
         return out
 
