@@ -560,17 +560,6 @@ def airframe_section(frame: pd.DataFrame) -> list[str]:
     return out
 
 
-ENVELOPE_EXPERIMENTS = (
-    "fig10_11",
-    "fig12",
-    "fig13",
-    "fig14_15",
-    "baselines",
-    "exit_reserve",
-    "airframe_power",
-)
-
-
 def envelope_section(results: Path) -> list[str]:
     """The flight envelope every committed 6-DOF run stayed in, per experiment."""
     from uavcover.params import Vehicle
@@ -592,10 +581,11 @@ def envelope_section(results: Path) -> list[str]:
         "max tracking error A [%] | within targets |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for name in ENVELOPE_EXPERIMENTS:
-        frame = load(results, name)
-        if frame.empty or "max_load_factor" not in frame:
+    for csv in sorted(results.glob("*.csv")):  # every experiment's table
+        frame = load(results, csv.stem) if "run_key" in pd.read_csv(csv, nrows=0) else None
+        if frame is None or frame.empty or "max_load_factor" not in frame:
             continue
+        name = csv.stem
         six = frame[frame["sim"] == "sixdof"]
         n, bank = six["max_load_factor"].max(), six["max_bank_deg"].max()
         dz, dv = six["max_altitude_error_m"].max(), six["max_airspeed_error_m_s"].max()
