@@ -10,13 +10,14 @@ defaults:
   - sim: sixdof
   - planner: rhc
   - _self_
-  - experiment: null
-  - override hydra/sweeper: uavcover  # the basic sweeper, validating one job a batch  # a sweep of conf/experiment/, e.g. uavcover -m experiment=fig12
+  - experiment: null  # a sweep of conf/experiment/, e.g. uavcover -m experiment=fig12
+  # every -m sweep: uavcover's sweeper (the basic one's cartesian product, every job
+  # validated up front, a dead worker's job retried, the table and summary at the end) on
+  # Hydra's joblib launcher, one worker per core (hydra.launcher.n_jobs=-1)
+  - override hydra/sweeper: uavcover
+  - override hydra/launcher: joblib
 
 hydra:
-  callbacks:
-    sweep:
-      _target_: uavcover.sweep.SweepCallback
   job:
     name: uavcover
     chdir: false

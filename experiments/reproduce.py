@@ -3,12 +3,22 @@
 Runs ``uavcover -m experiment=<name>`` for each experiment (Hydra's joblib launcher, both
 cores), then ``figures/make_all.py`` and ``experiments/report.py``. A failed run does not
 stop the others; the command exits non-zero at the end and names every failed run.
+
+An experiment is skipped as up to date only if every run it would fly is in the cache and
+verifies (manifest, sizes, hashes, rows), its table lists exactly those runs, all ok, and
+the figure's exported example run matches its cache entry; a damaged entry is re-flown.
+One ``make reproduce`` at a time per results folder: a second one exits 2 at once, naming
+the one that runs (it would only redo the first's work, and a silent wait looks like a
+hang); concurrent sweeps on one folder are safe anyway (locks per run and per table).
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import itertools
+import json
+import os
 import subprocess
 import sys
 import time
@@ -55,14 +65,42 @@ def sweep_jobs(name: str, results: Path) -> list[list[str]]:
     ]
 
 
+def job_config(overrides: list[str], _bases: dict = {}):  # noqa: B006 (a per-process memo)
+    """One job's composed config: Hydra composes each distinct set of config-group choices
+    once; the job's plain values are then set on a copy (as Hydra's compose ends with), which
+    is what makes checking a cached sweep cheap."""
+    from hydra import compose
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from omegaconf import OmegaConf
+
+    from uavcover.cli import CONF_DIR
+
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    is_group = [(Path(CONF_DIR) / o.key_or_group).is_dir() for o in parsed]
+    groups = tuple(o.input_line for o, g in zip(parsed, is_group, strict=True) if g)
+    if groups not in _bases:
+        _bases[groups] = compose("config", overrides=list(groups))
+    values = [o for o, g in zip(parsed, is_group, strict=True) if not g]
+    if any(o.is_add() or o.is_delete() or o.is_sweep_override() for o in values):
+        return compose("config", overrides=overrides)
+    cfg = copy.deepcopy(_bases[groups])
+    try:
+        for o in values:  # the schema still checks each key and type
+            OmegaConf.update(cfg, o.key_or_group, o.value(), merge=False)
+    except Exception:  # anything unusual: let Hydra compose it whole
+        return compose("config", overrides=overrides)
+    return cfg
+
+
 def up_to_date(name: str, results: Path) -> int:
     """The number of runs if ``results/<name>.csv`` holds exactly what the code and configs
-    would fly now (every job's cache key present, every row ok), else 0."""
-    from hydra import compose, initialize_config_dir
+    would fly now (every job's cache entry present and verified, every row ok, the exported
+    example run a copy of its entry), else 0 (printing why, for a damaged entry)."""
+    from hydra import initialize_config_dir
 
     from uavcover.cli import CONF_DIR, export_settings
     from uavcover.config import build_scenario, register_configs, sim_settings
-    from uavcover.sweep import RunCache, run_key
+    from uavcover.sweep import RunCache, export_is_current, run_key
 
     csv = results / f"{name}.csv"
     if not csv.exists():
@@ -73,16 +111,52 @@ def up_to_date(name: str, results: Path) -> int:
     register_configs()
     cache = RunCache(results)
     keys = set()
+    export = None
     with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
         for overrides in sweep_jobs(name, results):
-            cfg = compose("config", overrides=overrides)
+            cfg = job_config(overrides)
             key = run_key(
                 build_scenario(cfg), {**sim_settings(cfg), "export": export_settings(cfg)}
             )
-            if cache.get(key) is None:
+            summary, problem = cache.check(key)
+            if summary is None:
+                if problem:
+                    print(f"[{name}] cache entry {key} is damaged ({problem}): re-flying")
                 return 0
             keys.add(key)
-    return len(keys) if keys == set(rows["run_key"]) else 0
+            export = cfg.get("export_trajectory_tau_s")
+    if keys != set(rows["run_key"]):
+        return 0
+    if export is not None:
+        tau = float(export)
+        at = rows[(rows["tau_s"] - tau).abs() < 1e-9]
+        if at.empty or not export_is_current(results, name, tau, str(at.iloc[0]["run_key"])):
+            print(f"[{name}] the exported tau = {tau:g} s run differs from its cache entry")
+            return 0
+    return len(keys)
+
+
+def single_instance(results: Path):
+    """Hold ``<results>/.reproduce.lock`` for this run, or None if another run holds it."""
+    from filelock import FileLock, Timeout
+
+    results.mkdir(parents=True, exist_ok=True)
+    lock = FileLock(str(results / ".reproduce.lock"))
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        return None
+    info = {"pid": os.getpid(), "started": time.strftime("%Y-%m-%d %H:%M:%S")}
+    (results / ".reproduce.json").write_text(json.dumps(info))
+    return lock
+
+
+def holder(results: Path) -> str:
+    try:
+        info = json.loads((results / ".reproduce.json").read_text())
+        return f"pid {info['pid']}, started {info['started']}"
+    except (OSError, ValueError, KeyError):
+        return "pid unknown"
 
 
 def figures_current(figures: Path, results: Path) -> bool:
@@ -110,6 +184,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--report", type=Path, default=REPO / "docs" / "results.md")
     parser.add_argument("overrides", nargs="*", help="extra Hydra overrides for every sweep")
     args = parser.parse_args(argv)
+    lock = single_instance(args.results)
+    if lock is None:
+        print(
+            f"reproduce: another make reproduce is running on {args.results} "
+            f"({holder(args.results)}); wait for it to finish, or use --results elsewhere",
+            file=sys.stderr,
+        )
+        return 2
+    try:
+        return _reproduce(args)
+    finally:
+        lock.release()
+
+
+def _reproduce(args) -> int:
     started = time.perf_counter()
     uavcover = str(Path(sys.executable).with_name("uavcover"))
     failed: list[str] = []
@@ -136,7 +225,7 @@ def main(argv: list[str] | None = None) -> int:
             csv = args.results / f"{name}.csv"
             rows = pd.read_csv(csv) if csv.exists() else pd.DataFrame()
             bad = rows[rows["status"] != "ok"] if len(rows) else rows
-            failed += [f"{name} tau={r.tau_s}: {r.error}" for r in bad.itertuples()] or [
+            failed += [f"{name} {r.overrides}: {r.error}" for r in bad.itertuples()] or [
                 f"{name}: the sweep did not finish"
             ]
     args.figures.mkdir(parents=True, exist_ok=True)

@@ -1,10 +1,17 @@
 """Sweeps through Hydra's launchers: every experiment runs, rows, cache, failures, determinism."""
 
 import json
+import os
+import subprocess
+import sys
 
 import pandas as pd
 import pytest
-from conftest import run_cli
+from conftest import REPO, run_cli
+
+from uavcover.cache import RUN_FILES, RunCache
+
+sys.path.insert(0, str(REPO / "experiments"))
 
 EXPERIMENTS = {
     "fig10_11": 1,
@@ -97,3 +104,228 @@ def test_sweep_through_submitit_local(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     frame = read(tmp_path, "fig13")
     assert len(frame) == 2 and set(frame["status"]) == {"ok"}
+
+
+# -- issue 9: a verified cache, safe concurrency, sweeps that finish, tidy ad-hoc tables ----
+
+KINEMATIC = ["sim=kinematic", "mission.max_steps=2"]
+
+
+def run_env(args, cwd, **env):
+    """``run_cli`` with extra environment variables."""
+    full = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    full.update(env)
+    return subprocess.run(
+        [sys.executable, "-m", "uavcover.cli", *args],
+        cwd=cwd,
+        env=full,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def adhoc(tmp_path, *args):
+    return run_cli(["-m", *args, *KINEMATIC, f"results_dir={tmp_path / 'results'}"], tmp_path)
+
+
+def entries(tmp_path):
+    cache = RunCache(tmp_path / "results")
+    keys = [p.name for p in cache.root.iterdir() if not p.name.startswith(".")]
+    return cache, keys
+
+
+@pytest.mark.parametrize(
+    "damage, what",
+    [
+        (lambda e: os.truncate(e / "trajectory.csv", 1000), "trajectory.csv: 1000 bytes"),
+        (lambda e: os.truncate(e / "summary.json", 100), "summary.json: 100 bytes"),
+        (lambda e: (e / "mission.plan").unlink(), "mission.plan missing"),
+        (lambda e: (e / "manifest.json").unlink(), "manifest.json missing"),
+    ],
+)
+def test_a_damaged_cache_entry_does_not_verify(tmp_path, damage, what, caplog):
+    cache = RunCache(tmp_path)
+    with cache.lock("k"), cache.build("k") as entry:
+        for name in RUN_FILES:
+            (entry / name).write_text('{"steps": 2, "pad": "%s"}\n' % ("x" * 200))
+        (entry / "trajectory.csv").write_text("t_s,x_m\n" + "0.1,2.0\n" * 500)
+    assert cache.get("k") == {"steps": 2, "pad": "x" * 200}
+    assert json.loads((cache.path("k") / "manifest.json").read_text())["trajectory_rows"] == 500
+    damage(cache.path("k"))
+    with caplog.at_level("WARNING"):
+        assert cache.get("k") is None
+    (line,) = [r.getMessage() for r in caplog.records]
+    assert "k" in line and what in line and "flown again" in line
+
+
+def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, monkeypatch):
+    """Before: `make reproduce` said "up to date" and Fig. 10 showed 0.4 % coverage."""
+    import reproduce
+
+    job = ["experiment=fig10_11", "tau=6", *KINEMATIC]
+    monkeypatch.setattr(
+        reproduce, "sweep_jobs", lambda name, results: [[*job, f"results_dir={results}"]]
+    )
+    results = tmp_path / "results"
+    assert sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic").returncode == 0
+    assert reproduce.up_to_date("fig10_11", results) == 1
+    (key,) = pd.read_csv(results / "fig10_11.csv")["run_key"]
+    good = (results / "runs" / key / "trajectory.csv").read_bytes()
+    os.truncate(results / "runs" / key / "trajectory.csv", 1000)
+    assert reproduce.up_to_date("fig10_11", results) == 0
+    again = sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic")
+    logged = [ln for ln in (again.stdout + again.stderr).splitlines() if "verification" in ln]
+    assert again.returncode == 0 and len(logged) == 1
+    assert key in logged[0] and "trajectory.csv: 1000 bytes" in logged[0]
+    assert ": cached)" not in again.stderr
+    assert (results / "runs" / key / "trajectory.csv").read_bytes() == good
+    assert (results / "fig10_11_tau6_trajectory.csv").read_bytes() == good
+    assert reproduce.up_to_date("fig10_11", results) == 1
+    os.truncate(results / "fig10_11_tau6_trajectory.csv", 1000)  # the figure's copy
+    assert reproduce.up_to_date("fig10_11", results) == 0
+
+
+def test_two_sweeps_at_once_on_one_results_folder_give_a_single_sweeps_table(tmp_path):
+    """Before: both used the same multirun folder and .rows.jsonl; CSVs were corrupted and
+    0-byte trajectories were cached for good. Here both share results_dir and sweep dir."""
+    args = ["experiment=fig13", "tau=2,3", "mission.max_steps=2"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "uavcover.cli",
+        "-m",
+        *args,
+        "sim=kinematic",
+        f"results_dir={tmp_path / 'results'}",
+        f"hydra.sweep.dir={tmp_path / 'multirun'}",
+    ]
+    procs = [
+        subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        for _ in range(2)
+    ]
+    outs = [p.communicate(timeout=300) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], outs[0][1][-2000:]
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    assert sweep(alone, *args, sim="kinematic").returncode == 0
+    drop = ["wall_time_s", "run_dir"]
+    both, one = read(tmp_path, "fig13"), read(alone, "fig13")
+    pd.testing.assert_frame_equal(both.drop(columns=drop), one.drop(columns=drop))
+    cache, keys = entries(tmp_path)
+    assert sorted(keys) == sorted(both["run_key"]) and all(cache.get(k) for k in keys)
+    assert (tmp_path / "multirun-2" / "multirun.yaml").exists()  # the second one moved over
+
+
+def test_a_second_reproduce_on_one_results_folder_exits_2_naming_the_first(tmp_path):
+    from filelock import FileLock
+
+    results = tmp_path / "results"
+    results.mkdir()
+    (results / ".reproduce.json").write_text('{"pid": 4242, "started": "today"}')
+    with FileLock(str(results / ".reproduce.lock")):
+        proc = subprocess.run(
+            [sys.executable, str(REPO / "experiments" / "reproduce.py"), "--results", str(results)],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+    assert proc.returncode == 2
+    assert "another make reproduce is running" in proc.stderr and "pid 4242" in proc.stderr
+
+
+def test_a_killed_worker_becomes_a_failed_row_and_the_others_finish(tmp_path):
+    """Before: joblib's TerminatedWorkerError aborted the sweep, no CSV, most jobs unrun."""
+    proc = run_env(
+        [
+            "-m",
+            "experiment=fig10_11",
+            "tau=2,3,4",
+            *KINEMATIC,
+            f"results_dir={tmp_path / 'results'}",
+            f"hydra.sweep.dir={tmp_path / 'multirun'}",
+        ],
+        tmp_path,
+        UAVCOVER_TEST_KILL_JOB="tau=3",
+    )
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert "runs again, alone" in proc.stderr
+    frame = read(tmp_path, "fig10_11")
+    assert sorted(frame[frame["status"] == "ok"]["tau_s"]) == [2.0, 4.0]
+    bad = frame[frame["status"] == "failed"].iloc[0]
+    assert "worker died twice" in bad["error"] and "SIGKILL" in bad["error"]
+    assert bad["tau_s"] == 3 and bad["tau"] == 3 and bad["overrides"] == "tau=3"
+    good = frame[frame["status"] == "ok"].iloc[0]
+    for column in ("speed_m_s", "camera_radius_m", "turn_rates", "planner", "region", "sim"):
+        assert bad[column] == good[column], column
+    assert "tau=3" in proc.stderr.splitlines()[-1]
+
+
+def test_an_unknown_option_in_one_job_stops_the_sweep_before_any_job_flies(tmp_path):
+    """Before: `-m planner=rhc,zigzag` flew the first job, then aborted, dot-files left."""
+    proc = sweep(tmp_path, "planner=rhc,zigzag", "mission.max_steps=2", sim="kinematic")
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines()[-1].startswith("uavcover: error: planner=zigzag")
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "results").exists() and not (tmp_path / "multirun").exists()
+
+
+def test_a_failed_row_carries_the_config_columns_of_a_good_one(tmp_path):
+    from conftest import compose_config
+
+    from uavcover.cli import run_mission_from_config
+    from uavcover.config import build_scenario
+    from uavcover.sweep import config_columns
+
+    cfg = compose_config(["experiment=fig13", "tau=3", *KINEMATIC])
+    summary = run_mission_from_config(cfg, progress=False).summary()
+    for scenario in (build_scenario(cfg), None):
+        columns = config_columns(cfg, scenario)
+        for key, value in columns.items():
+            if value is not None or scenario is not None:
+                assert (
+                    summary[key] == pytest.approx(value)
+                    if isinstance(value, float)
+                    else (summary[key] == value)
+                ), key
+
+
+def test_ad_hoc_sweeps_keep_their_own_tidy_tables(tmp_path):
+    """Before: a second -m overwrote results/sweep.csv, no column named the swept key, and a
+    radius x capacity sweep's summary was one cell, on Hydra's one-at-a-time launcher."""
+    first = adhoc(tmp_path, "sensor.radius_m=40,50", "battery.capacity_mah=1000,2200")
+    second = adhoc(tmp_path, "mission.entry.heading_deg=0,90")
+    assert first.returncode == second.returncode == 0, first.stderr[-2000:]
+    assert "Joblib.Parallel(n_jobs=-1" in first.stdout + first.stderr
+    tables = sorted((tmp_path / "results").glob("sweep-*.csv"))
+    assert len(tables) == 2
+    a, b = (pd.read_csv(t) for t in tables)
+    assert len(a) == 4 and len(b) == 2
+    assert sorted(zip(a["sensor.radius_m"], a["battery.capacity_mah"], strict=True)) == [
+        (40, 1000),
+        (40, 2200),
+        (50, 1000),
+        (50, 2200),
+    ]
+    assert set(a["overrides"]) >= {"sensor.radius_m=40 battery.capacity_mah=1000"}
+    assert a["experiment"].iloc[0] == tables[0].stem
+    assert sorted(b["mission.entry.heading_deg"]) == [0, 90]
+    summary = first.stderr[first.stderr.index("coverage [%]:") :]
+    assert "battery.capacity_mah" in summary and "sensor.radius_m" in summary
+    assert "40.0" in summary and "2200" in summary
+    assert "ETA" in first.stderr
+
+
+def test_a_long_mission_shows_a_progress_bar_on_a_terminal(monkeypatch, capsys):
+    from uavcover import progress
+    from uavcover.params import Scenario
+
+    monkeypatch.setattr(progress, "_tty", lambda: True)
+    bar = progress.mission_progress(Scenario(), delay_s=0.0)
+    for t in (0.0, 100.0, 300.0):
+        bar(t, Scenario().battery.usable_energy_j * (1 - t / 420))
+    bar.close()
+    err = capsys.readouterr().err
+    assert "% of the budget" in err and "71%" in err
+    monkeypatch.setattr(progress, "_tty", lambda: False)
+    assert progress.mission_progress(Scenario()) is None

@@ -1,39 +1,32 @@
-"""Sweeps: a run cache keyed by the resolved run, tidy per-experiment CSVs, progress.
+"""Sweeps: one row per job, a tidy table per sweep, and the end-of-sweep summary.
 
-A run's key is a hash of everything that decides its outcome: the scenario (with the
-fields the formulation ignores left out), the simulator settings and the code itself. A run
-whose key is in ``<results_dir>/runs/`` is not flown again. Each finished job appends its
-row to ``<results_dir>/.<experiment>.rows.jsonl`` under a file lock, so an interrupted sweep
-loses nothing; when the sweep ends, the rows become ``<results_dir>/<experiment>.csv``.
+Each sweep invocation keeps its state in its own folder, ``<hydra.sweep.dir>/.uavcover/``
+(``sweep.json``: what is swept and where the table goes; ``started.jsonl``: which job
+started in which process; ``rows.jsonl``: one row per finished job, appended under a lock),
+so two sweeps never share a rows file and an interrupted sweep loses nothing. When the
+sweep ends its rows become its table: ``<results_dir>/<experiment_name>.csv`` for a named
+experiment (a re-run replaces its own table), ``<results_dir>/sweep-<start time>.csv`` for
+an ad-hoc ``-m`` (never another sweep's), written under a lock per table. The runs
+themselves are in the verified cache (:mod:`.cache`).
 """
 
 from __future__ import annotations
 
-import dataclasses
-import fcntl
-import hashlib
 import json
 import logging
 import math
-import shutil
-import sys
+import os
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
-from hydra.core.override_parser.overrides_parser import OverridesParser
-from hydra.experimental.callback import Callback
+from filelock import FileLock
 from omegaconf import DictConfig, OmegaConf
 
-from .params import Scenario
+from .cache import RUN_FILES, RunCache, code_fingerprint, run_key  # noqa: F401 (re-exported)
 
 log = logging.getLogger(__name__)
-PACKAGE_DIR = Path(__file__).resolve().parent
-RUN_FILES = ("summary.json", "trajectory.csv", "mission.geojson", "mission.plan")
 CHOICE_COLUMNS = (
     "exit_reserve",
     "region",
@@ -47,38 +40,15 @@ CHOICE_COLUMNS = (
     "power_law",
 )
 NON_FIGURES = {"region_wkt", "no_fly_wkt", "labels"}
+AD_HOC = "sweep"
+"""``experiment_name`` of a sweep that names no experiment: its table is sweep-<time>.csv."""
+STATE = ".uavcover"
+INTERNAL = ("job", "cached")
+"""Row fields kept in rows.jsonl but not in the table (the job number changes on a retry;
+``cached`` is for the progress line: a cached sweep writes the same table)."""
 
 LAST_SWEEP: dict[str, Any] = {}
 """What the last sweep in this process ended with (read by ``cli.main`` for its exit code)."""
-
-
-@lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """Hash of the package's source: a cached run is stale once the code changes."""
-    h = hashlib.sha256()
-    for path in sorted(PACKAGE_DIR.rglob("*.py")):
-        h.update(path.relative_to(PACKAGE_DIR).as_posix().encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()[:16]
-
-
-def run_key(scenario: Scenario, sim: dict) -> str:
-    """Cache key of a run: the scenario, the simulator settings and the code version."""
-    s = dataclasses.asdict(scenario)
-    st = s["settings"]
-    if st["turn_rates"] == "discrete":
-        st["range_bound_rad_s"] = st["optimizer"] = st["xatol_rad_s"] = st["grid_points"] = None
-    else:
-        st["discrete_set_rad_s"] = None
-    if st["constraint"] == "energy":
-        st["duration_s"] = None
-    sim = dict(sim)
-    if sim.get("kind") == "kinematic":  # the 6-DOF's own settings do not matter then
-        sim = {k: v for k, v in sim.items() if k in ("kind", "export")}
-    text = json.dumps(
-        {"scenario": s, "sim": sim, "code": code_fingerprint()}, sort_keys=True, default=str
-    )
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 def summary_row(summary: dict) -> dict:
@@ -90,104 +60,170 @@ def summary_row(summary: dict) -> dict:
     return row
 
 
-def failed_row(cfg: DictConfig, error: BaseException) -> dict:
-    """A row for a run that raised: its choices from the config, the error, no figures."""
+def config_columns(cfg: DictConfig, scenario=None) -> dict:
+    """The columns of a good row that come from the config (the formulation, region, tau,
+    speed, camera radius, budgets, entry and exit), for a run that has no summary. From the
+    validated scenario when it was built, else from the raw config."""
+    from .regions import region_label
+
+    if "hydra" in cfg:  # a composed sweep config: Hydra's node resolves only in a job
+        cfg = OmegaConf.masked_copy(cfg, [k for k in cfg if k != "hydra"])
     c = OmegaConf.to_container(cfg, resolve=True)
+    tr, con = c["turn_rates"], c["constraint"]
+    try:
+        region = region_label(str(c["region"]))
+    except Exception:
+        region = str(c["region"])
     row = {
-        "region": str(c["region"]),
+        "region": region,
         "planner": c["planner"]["kind"],
-        "turn_rates": c["turn_rates"]["kind"],
+        "turn_rates": tr["kind"],
         "cost": "decision" if c["cost"]["decision"] else "no_decision",
-        "constraint": c["constraint"]["kind"],
+        "constraint": con["kind"],
         "power": c["power"]["mode"],
         "sim": c["sim"]["kind"],
         "optimizer": c["optimizer"],
         "exit_reserve": c["exit_reserve"],
         "power_law": c["power"]["law"],
-        "omega_bound_rad_s": c["turn_rates"].get("bound_rad_s"),
+        "omega_bound_rad_s": (
+            tr.get("bound_rad_s")
+            if tr["kind"] != "discrete"
+            else max((abs(w) for w in tr["set_rad_s"]), default=None)
+        ),
         "tau_s": c["tau"],
+        "dt_s": c["dt_s"],
+        "speed_m_s": c["vehicle"]["speed_m_s"],
+        "camera_radius_m": c["sensor"]["radius_m"],
+        "duration_budget_s": con["duration_s"] if con["kind"] == "time" else None,
+        "entry_x_m": c["mission"]["entry"]["x_m"],
+        "entry_y_m": c["mission"]["entry"]["y_m"],
+        "exit_x_m": c["mission"]["exit"]["x_m"],
+        "exit_y_m": c["mission"]["exit"]["y_m"],
     }
-    return {"status": "failed", "error": f"{type(error).__name__}: {error}", **row}
+    if scenario is not None:
+        sc, st = scenario, scenario.settings
+        row.update(
+            region=sc.region_name,
+            omega_bound_rad_s=(
+                sc.omega_bound_rad_s
+                if st.turn_rates == "range"
+                else max(abs(w) for w in st.discrete_set_rad_s)
+            ),
+            omega_max_rad_s=sc.vehicle.omega_max_rad_s,
+            energy_budget_j=sc.battery.usable_energy_j,
+            entry_x_m=sc.entry.x_m,
+            entry_y_m=sc.entry.y_m,
+            exit_x_m=sc.exit_xy[0],
+            exit_y_m=sc.exit_xy[1],
+            origin_lon_deg=None if sc.origin_lonlat is None else sc.origin_lonlat[0],
+            origin_lat_deg=None if sc.origin_lonlat is None else sc.origin_lonlat[1],
+        )
+    return row
 
 
-class RunCache:
-    """Finished runs under ``<results_dir>/runs/<key>/``, written whole or not at all."""
+def failed_row(cfg: DictConfig, error: BaseException | str, scenario=None) -> dict:
+    """A row for a run that raised (or whose worker died): its config columns, the error."""
+    text = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
+    try:
+        columns = config_columns(cfg, scenario)
+    except Exception:  # a config too broken to read: the error alone
+        columns = {}
+    return {"status": "failed", "error": text, **columns}
 
-    def __init__(self, results_dir: Path) -> None:
-        self.root = Path(results_dir) / "runs"
 
-    def path(self, key: str) -> Path:
-        return self.root / key
+def override_key(text: str) -> str:
+    """The key of an override string (``+a.b=1`` -> ``a.b``)."""
+    return text.partition("=")[0].lstrip("+~").split("@")[0]
 
-    def get(self, key: str) -> dict | None:
-        """The cached summary of ``key``, or None."""
-        summary = self.path(key) / "summary.json"
-        if not summary.is_file():
-            return None
-        return json.loads(summary.read_text())
 
-    def put(self, key: str, run_dir: Path) -> Path:
-        """Copy a finished run's files into the cache (atomically, by rename)."""
-        dest = self.path(key)
-        if dest.exists():
-            return dest
-        self.root.mkdir(parents=True, exist_ok=True)
-        tmp = self.root / f".{key}.{time.time_ns()}"
-        tmp.mkdir()
-        for name in RUN_FILES:
-            shutil.copy2(run_dir / name, tmp / name)
+def job_columns(cfg: DictConfig, overrides: list[str], swept: list[str]) -> dict:
+    """One column per swept key with its resolved value (a config group: the option chosen),
+    and ``overrides``: the job's swept overrides as typed."""
+    choices = cfg.hydra.runtime.choices if "hydra" in cfg else {}
+    row: dict[str, Any] = {}
+    for key in swept:
+        if key in choices:
+            value = choices[key]
+        else:
+            value = OmegaConf.select(cfg, key, default=None)
+            if isinstance(value, DictConfig | list) or OmegaConf.is_config(value):
+                value = json.dumps(OmegaConf.to_container(value, resolve=True))
+        row[key] = value
+    mine = [o for o in overrides if override_key(o) in swept]
+    row["overrides"] = " ".join(mine)
+    return row
+
+
+class SweepState:
+    """One sweep invocation's files in ``<sweep_dir>/.uavcover/``."""
+
+    def __init__(self, sweep_dir: Path) -> None:
+        self.dir = Path(sweep_dir) / STATE
+        self.rows_path = self.dir / "rows.jsonl"
+        self.started_path = self.dir / "started.jsonl"
+        self.meta_path = self.dir / "sweep.json"
+        self._meta: dict | None = None
+
+    def lock(self) -> FileLock:
+        self.dir.mkdir(parents=True, exist_ok=True)
+        return FileLock(str(self.dir / "rows.lock"))
+
+    def start(self, meta: dict) -> None:
+        """Begin a sweep: forget an earlier sweep's rows in this folder, record ``meta``."""
+        self.dir.mkdir(parents=True, exist_ok=True)
+        for p in (self.rows_path, self.started_path):
+            p.unlink(missing_ok=True)
+        tmp = self.meta_path.with_suffix(".partial")
+        tmp.write_text(json.dumps(meta, indent=1))
+        tmp.replace(self.meta_path)
+        self._meta = meta
+
+    @property
+    def meta(self) -> dict:
+        """What the sweeper recorded at the start ({} outside uavcover's sweeper)."""
+        if self._meta is None:
+            try:
+                self._meta = json.loads(self.meta_path.read_text())
+            except (OSError, ValueError):
+                self._meta = {}
+        return self._meta
+
+    def _append(self, path: Path, record: dict) -> None:
+        line = json.dumps(record, default=_jsonable) + "\n"
+        with self.lock():
+            with open(path, "a+b") as f:  # appends go to the end whatever the seek
+                end = f.seek(0, os.SEEK_END)
+                if end:
+                    f.seek(end - 1)
+                    if f.read(1) != b"\n":  # a writer killed mid-line: keep that line apart
+                        line = "\n" + line
+                f.write(line.encode())
+
+    def mark_started(self, num: int) -> None:
+        self._append(self.started_path, {"job": num, "pid": os.getpid(), "t": time.time()})
+
+    def append_row(self, row: dict) -> None:
+        self._append(self.rows_path, row)
+
+    def rows(self) -> list[dict]:
+        return _read_lines(self.rows_path)
+
+    def started(self) -> list[dict]:
+        return _read_lines(self.started_path)
+
+
+def _read_lines(path: Path) -> list[dict]:
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        return []
+    out = []
+    for line in text.splitlines():
         try:
-            tmp.rename(dest)
-        except OSError:  # another worker cached the same run first
-            shutil.rmtree(tmp, ignore_errors=True)
-        return dest
-
-    def restore(self, key: str, run_dir: Path) -> None:
-        """Copy a cached run's files into a job's run directory."""
-        run_dir.mkdir(parents=True, exist_ok=True)
-        for name in RUN_FILES:
-            shutil.copy2(self.path(key) / name, run_dir / name)
-
-
-@contextmanager
-def locked(path: Path) -> Iterator[None]:
-    """An exclusive lock shared by the sweep's worker processes."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path.with_name(path.name + ".lock"), "a") as f:
-        fcntl.flock(f, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(f, fcntl.LOCK_UN)
-
-
-def rows_file(results_dir: Path, experiment: str) -> Path:
-    return Path(results_dir) / f".{experiment}.rows.jsonl"
-
-
-def progress_file(results_dir: Path, experiment: str) -> Path:
-    return Path(results_dir) / f".{experiment}.progress.json"
-
-
-def append_row(results_dir: Path, experiment: str, row: dict, cached: bool) -> None:
-    """Add a finished run's row and print the sweep's progress line."""
-    rows = rows_file(results_dir, experiment)
-    with locked(rows):
-        with open(rows, "a") as f:
-            f.write(json.dumps(row, default=_jsonable) + "\n")
-        done = [json.loads(line) for line in rows.read_text().splitlines() if line.strip()]
-        progress = _read_json(progress_file(results_dir, experiment))
-    total = progress.get("total", "?")
-    elapsed = time.time() - progress.get("started", time.time())
-    failed = sum(r.get("status") == "failed" for r in done)
-    how = "cached" if cached else row.get("status", "?")
-    what = ", ".join(str(row[k]) for k in ("planner", "region") if row.get(k) not in (None, ""))
-    print(
-        f"[{experiment}] {len(done)}/{total} runs done, {elapsed:.1f} s elapsed, "
-        f"{failed} failed (tau={row.get('tau_s')}, {what}: {how})",
-        file=sys.stderr,
-        flush=True,
-    )
+            out.append(json.loads(line))
+        except ValueError:  # a line being written
+            pass
+    return out
 
 
 def _jsonable(value):
@@ -196,139 +232,164 @@ def _jsonable(value):
     return str(value)
 
 
-def _read_json(path: Path) -> dict:
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return {}
+def table_lock(results_dir: Path, name: str) -> FileLock:
+    locks = Path(results_dir) / ".locks"
+    locks.mkdir(parents=True, exist_ok=True)
+    return FileLock(str(locks / f"{name}.csv.lock"))
 
 
-def count_jobs(config: DictConfig) -> int:
-    """Number of jobs a basic sweep will launch: the product of its sweep axes' lengths."""
-    swept = config.hydra.sweeper.get("params")
-    params = dict(OmegaConf.to_container(swept, resolve=False)) if swept else {}
-    parser = OverridesParser.create()
-    for text in config.hydra.overrides.task:
-        key, _, value = text.partition("=")
-        params[key.lstrip("+~")] = value
-    total = 1
-    for key, value in params.items():
-        value = "null" if value is None else value
-        (override,) = parser.parse_overrides([f"{key}={value}"])
-        if override.is_sweep_override():
-            total *= sum(1 for _ in override.sweep_string_iterator())
-    return total
-
-
-def finish_experiment(results_dir: Path, experiment: str) -> pd.DataFrame:
-    """Turn the sweep's rows into ``<results_dir>/<experiment>.csv`` (one row per distinct run)."""
-    rows_path = rows_file(results_dir, experiment)
-    with locked(rows_path):
-        lines = rows_path.read_text().splitlines() if rows_path.exists() else []
-    rows = [json.loads(line) for line in lines if line.strip()]
+def tidy(
+    rows: list[dict], order: dict[int, int] | None = None, swept: list[str] = ()
+) -> pd.DataFrame:
+    """The sweep's table: one row per distinct run (a run two jobs share is one row), the
+    jobs' config columns first, sorted by tau and the formulation (ties: sweep order)."""
     frame = pd.DataFrame(rows)
-    if len(frame):
-        ok = frame[frame["status"] == "ok"].drop_duplicates("run_key")
-        bad = frame[frame["status"] != "ok"]
-        frame = (
-            pd.concat([ok, bad])
-            .sort_values(
-                ["tau_s", *[c for c in CHOICE_COLUMNS if c in frame], "omega_bound_rad_s"],
-                kind="stable",
-                na_position="last",
-            )
-            .reset_index(drop=True)
-        )
-        first = [
-            "experiment",
-            "run_key",
-            "status",
-            "error",
-            *CHOICE_COLUMNS,
-            "omega_bound_rad_s",
-            "tau_s",
-        ]
-        first = [c for c in first if c in frame]
-        frame = frame[first + [c for c in frame.columns if c not in first]]
-    out = Path(results_dir) / f"{experiment}.csv"
-    tmp = out.with_name(f".{out.name}.partial")
+    if not len(frame):
+        return frame
+    order = order or {}
+    if "job" in frame:
+        frame["_order"] = [order.get(int(j), int(j)) if j == j else 1 << 30 for j in frame["job"]]
+        frame = frame.sort_values("_order", kind="stable")
+    ok = frame[frame["status"] == "ok"].drop_duplicates("run_key")
+    bad = frame[frame["status"] != "ok"]
+    if "_order" in bad:
+        bad = bad.drop_duplicates("_order")
+    keys = ["tau_s", *[c for c in CHOICE_COLUMNS if c in frame], "omega_bound_rad_s"]
+    frame = (
+        pd.concat([ok, bad])
+        .sort_values([k for k in keys if k in frame], kind="stable", na_position="last")
+        .drop(columns=[c for c in (*INTERNAL, "_order") if c in frame])
+        .reset_index(drop=True)
+    )
+    first = ["experiment", "run_key", "status", "error", *CHOICE_COLUMNS, "omega_bound_rad_s"]
+    first += ["tau_s"]
+    swept = [c for c in swept if c in frame and c not in first]
+    first = [c for c in first if c in frame] + swept + ["overrides"] * ("overrides" in frame)
+    return frame[first + [c for c in frame.columns if c not in first]]
+
+
+def table_name(results_dir: Path, experiment: str, started: float) -> str:
+    """The table's stem: the experiment's name, or for an ad-hoc sweep ``sweep-<time>``
+    (a free one: ``-2``, ``-3`` if another sweep started in the same second). Call under
+    ``table_lock(results_dir, experiment)``."""
+    if experiment != AD_HOC:
+        return experiment
+    stem = "sweep-" + time.strftime("%Y%m%d-%H%M%S", time.localtime(started))
+    name, n = stem, 1
+    while (Path(results_dir) / f"{name}.csv").exists():
+        n += 1
+        name = f"{stem}-{n}"
+    return name
+
+
+def write_table(results_dir: Path, name: str, frame: pd.DataFrame) -> Path:
+    """Write ``<results_dir>/<name>.csv`` whole (temp file, then rename); an unchanged table
+    keeps its file and time stamp. Call under the table's lock."""
+    out = Path(results_dir) / f"{name}.csv"
+    tmp = out.with_name(f".{out.name}.partial-{os.getpid()}")
     frame.to_csv(tmp, index=False, float_format="%.6g")
     if out.exists() and out.read_bytes() == tmp.read_bytes():
-        tmp.unlink()  # unchanged: keep the file (and its time stamp) as it was
+        tmp.unlink()
     else:
         tmp.replace(out)
-    rows_path.unlink(missing_ok=True)
-    rows_path.with_name(rows_path.name + ".lock").unlink(missing_ok=True)
-    progress_file(results_dir, experiment).unlink(missing_ok=True)
-    return frame
+    return out
 
 
-def summary_table(frame: pd.DataFrame, experiment: str) -> str:
-    """One screen: coverage % and exit distance by tau (or the first varying choice) and
-    formulation."""
+def finish(
+    state: SweepState,
+    results_dir: Path,
+    experiment: str,
+    started: float,
+    order: dict[int, int] | None = None,
+    export_tau_s: float | None = None,
+) -> tuple[pd.DataFrame, Path]:
+    """Turn the sweep's rows into its table (and the figure's example run); returns both."""
+    results_dir = Path(results_dir)
+    results_dir.mkdir(parents=True, exist_ok=True)
+    frame = tidy(state.rows(), order, list(state.meta.get("swept", [])))
+    with table_lock(results_dir, experiment):  # ad-hoc sweeps share one: naming is a race
+        name = table_name(results_dir, experiment, started)
+        if experiment == AD_HOC and len(frame):
+            frame["experiment"] = name
+        out = write_table(results_dir, name, frame)
+        if export_tau_s is not None and len(frame):
+            export_trajectory(frame, results_dir, name, float(export_tau_s))
+    return frame, out
+
+
+def export_trajectory(frame: pd.DataFrame, results_dir: Path, experiment: str, tau: float):
+    """Copy the run at ``tau`` (the figure's example mission) out of the cache, from a
+    verified entry only, next to the experiment's table."""
+    ok = frame[(frame["status"] == "ok") & ((frame["tau_s"] - tau).abs() < 1e-9)]
+    if ok.empty:
+        return
+    key = str(ok.iloc[0]["run_key"])
+    cache = RunCache(results_dir)
+    stem = f"{experiment}_tau{tau:g}"
+    with cache.lock(key):
+        if cache.get(key) is None:
+            log.warning("not exporting %s: its cache entry %s does not verify", stem, key)
+            return
+        cache.copy_out(key, "trajectory.csv", results_dir / f"{stem}_trajectory.csv")
+        cache.copy_out(key, "summary.json", results_dir / f"{stem}_summary.json")
+
+
+def export_is_current(results_dir: Path, experiment: str, tau: float, key: str) -> bool:
+    """True if the exported copies of run ``key`` match its (verified) cache entry."""
+    from .cache import file_digest
+
+    cache = RunCache(results_dir)
+    if cache.get(key) is None:
+        return False
+    manifest = json.loads((cache.path(key) / "manifest.json").read_text())
+    stem = f"{experiment}_tau{tau:g}"
+    for name in ("trajectory.csv", "summary.json"):
+        copy = Path(results_dir) / f"{stem}_{name}"
+        if not copy.is_file() or file_digest(copy)[1] != manifest["files"][name]["sha256"]:
+            return False
+    return True
+
+
+def _labels(column: pd.Series) -> pd.Series:
+    """A column's values as short labels (floats to 4 places, a missing value as null)."""
+    values = column.round(4) if column.dtype.kind == "f" else column
+    return values.map(
+        lambda v: "null" if pd.isna(v) else f"{v:g}" if isinstance(v, float) else str(v)
+    )
+
+
+def summary_table(frame: pd.DataFrame, experiment: str, axes: list[str] | None = None) -> str:
+    """One screen: coverage % and exit distance over the axes actually swept (the first, tau
+    if swept, down; the others across), then every failure with its overrides."""
     if frame.empty:
         return f"[{experiment}] no runs"
     ok = frame[frame["status"] == "ok"].copy()
     lines = [f"[{experiment}] {len(ok)} ok, {len(frame) - len(ok)} failed"]
+    axes = [a for a in (axes or []) if a in ok and ok[a].nunique(dropna=False) > 1]
     if not ok.empty:
-        varying = [
-            c
-            for c in (*CHOICE_COLUMNS, "omega_bound_rad_s")
-            if c in ok and ok[c].astype(str).nunique() > 1
-        ]
-        rows = "tau_s" if ok["tau_s"].nunique() > 1 or not varying else varying.pop(0)
-        labels = ok[varying].apply(lambda c: c.round(4) if c.dtype.kind == "f" else c)
-        ok["series"] = labels.astype(str).agg(" ".join, axis=1) if varying else experiment
+        if not axes:  # nothing varies: fall back to the formulation columns
+            axes = [
+                c
+                for c in ("tau_s", *CHOICE_COLUMNS, "omega_bound_rad_s")
+                if c in ok and ok[c].nunique(dropna=False) > 1
+            ]
+        if "tau" in axes:
+            axes.remove("tau")
+            axes.insert(0, "tau")
+        down = axes[0] if axes else "tau_s"
+        across = axes[1:]
+        if ok[down].isna().any():  # e.g. turn_rates.bound_rad_s=0.3142,null
+            ok[down] = _labels(ok[down])
+        labels = ok[across].apply(_labels)
+        ok["series"] = labels.agg(" ".join, axis=1) if across else experiment
         for value, name in (
             ("coverage_pct", "coverage [%]"),
             ("exit_distance_m", "exit distance [m]"),
         ):
-            table = ok.pivot_table(index=rows, columns="series", values=value, aggfunc="first")
+            table = ok.pivot_table(index=down, columns="series", values=value, aggfunc="first")
+            table.columns.name = " ".join(across) if across else None
             lines += [f"{name}:", table.round(1).to_string()]
     for _, r in frame[frame["status"] != "ok"].iterrows():
-        lines.append(f"FAILED tau={r.get('tau_s')}: {r.get('error')}")
+        where = r.get("overrides") or f"tau={r.get('tau_s')}"
+        lines.append(f"FAILED {where}: {r.get('error')}")
     return "\n".join(lines)
-
-
-class SweepCallback(Callback):
-    """Hydra callback: sets up progress at the start of a sweep, writes its CSV at the end."""
-
-    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        results_dir, experiment = Path(config.results_dir), str(config.experiment_name)
-        results_dir.mkdir(parents=True, exist_ok=True)
-        rows_file(results_dir, experiment).unlink(missing_ok=True)
-        progress = {"total": count_jobs(config), "started": time.time()}
-        progress_file(results_dir, experiment).write_text(json.dumps(progress))
-        print(f"[{experiment}] {progress['total']} runs", file=sys.stderr, flush=True)
-
-    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
-        results_dir, experiment = Path(config.results_dir), str(config.experiment_name)
-        started = _read_json(progress_file(results_dir, experiment)).get("started", time.time())
-        frame = finish_experiment(results_dir, experiment)
-        export = config.get("export_trajectory_tau_s")
-        if export is not None and len(frame):
-            _export_trajectory(frame, results_dir, experiment, float(export))
-        print(summary_table(frame, experiment), file=sys.stderr)
-        failed = frame[frame["status"] != "ok"] if len(frame) else frame
-        print(
-            f"[{experiment}] {len(frame)} runs in {time.time() - started:.1f} s -> "
-            f"{results_dir / (experiment + '.csv')}",
-            file=sys.stderr,
-            flush=True,
-        )
-        LAST_SWEEP.clear()
-        LAST_SWEEP.update(
-            experiment=experiment,
-            failed=[f"tau={r['tau_s']} {r['error']}" for _, r in failed.iterrows()],
-        )
-
-
-def _export_trajectory(frame: pd.DataFrame, results_dir: Path, experiment: str, tau: float):
-    """Copy the run at ``tau`` (the figure's example mission) next to the experiment's CSV."""
-    ok = frame[(frame["status"] == "ok") & ((frame["tau_s"] - tau).abs() < 1e-9)]
-    if ok.empty:
-        return
-    run_dir = Path(ok.iloc[0]["run_dir"])
-    stem = f"{experiment}_tau{tau:g}"
-    shutil.copy2(run_dir / "trajectory.csv", results_dir / f"{stem}_trajectory.csv")
-    shutil.copy2(run_dir / "summary.json", results_dir / f"{stem}_summary.json")

@@ -12,7 +12,6 @@ defaults:
   - override /cost: decision
   - override /power: maneuver
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: airframe_power
 plot: false

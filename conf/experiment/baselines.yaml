@@ -10,7 +10,6 @@ defaults:
   - override /constraint: energy
   - override /power: maneuver
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: baselines
 plot: false

@@ -9,7 +9,6 @@ defaults:
   - override /constraint: energy
   - override /power: maneuver
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: exit_reserve
 plot: false

@@ -8,7 +8,6 @@ defaults:
   - override /constraint: energy
   - override /power: maneuver
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: fig10_11
 export_trajectory_tau_s: 6.0

@@ -8,7 +8,6 @@ defaults:
   - override /constraint: time
   - override /power: constant
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: fig12
 plot: false
@@ -19,7 +18,8 @@ hydra:
   sweeper:
     params:
       # bound first, tau last (fastest): the discrete set's second copy comes 18 jobs after
-      # the first, by when it is cached, instead of beside it, where two workers fly it twice
+      # the first, by when it is cached, instead of beside it, where one worker would wait
+      # on the run's lock while the other flies it
       turn_rates.bound_rad_s: 0.3142,null
       turn_rates: discrete,range
       tau: range(2,11)

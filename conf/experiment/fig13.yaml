@@ -6,7 +6,6 @@ defaults:
   - override /constraint: time
   - override /power: constant
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: fig13
 plot: false

@@ -6,7 +6,6 @@ defaults:
   - override /cost: decision
   - override /power: maneuver
   - override /sim: sixdof
-  - override /hydra/launcher: joblib
 
 experiment_name: fig14_15
 plot: false
