@@ -22,6 +22,7 @@ import argparse
 import json
 import math
 import os
+import tempfile
 import time
 
 import numpy as np
@@ -58,7 +59,21 @@ def sixdof_mission_wall_s(seed: int) -> float:
 
 
 def jsbsim_wall_s() -> float:
-    """Wall time [s] of 420 s of JSBSim c172x in trimmed level flight at 120 Hz."""
+    """Wall time [s] of 420 s of JSBSim c172x in trimmed level flight at 120 Hz.
+
+    Run in a temporary working directory: the c172x's output directive writes
+    JSBout172B.csv into the working directory when the model loads, before
+    ``disable_output`` can stop it, so it must not be the repository's."""
+    old = os.getcwd()
+    with tempfile.TemporaryDirectory(prefix="bench-jsbsim-") as tmp:
+        os.chdir(tmp)
+        try:
+            return _jsbsim_wall_s()
+        finally:
+            os.chdir(old)
+
+
+def _jsbsim_wall_s() -> float:
     import jsbsim
 
     jsbsim.FGJSBBase().debug_lvl = 0  # no banner, no console output
@@ -70,7 +85,7 @@ def jsbsim_wall_s() -> float:
     fdm["ic/vc-kts"] = 90.0
     fdm["ic/psi-true-deg"] = 45.0
     fdm["ic/gamma-deg"] = 0.0
-    fdm.disable_output()  # the c172x writes JSBout172B.csv otherwise; no file I/O in the loop
+    fdm.disable_output()  # no file I/O in the timed loop (the header is already written)
     fdm.set_dt(1.0 / JSBSIM_HZ)
     fdm.run_ic()
     fdm["propulsion/set-running"] = -1

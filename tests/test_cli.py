@@ -153,6 +153,11 @@ BAD = [
     (["export.home_lat_deg=95"], "export.home_lat_deg"),
     (["planner=zigzag"], "planner"),
     (["region=no_such_field"], "region"),
+    (["battery.capacity_mah=0.001"], "battery.capacity_mah"),
+    (["constraint=time", "constraint.duration_s=0.05"], "constraint.duration_s"),
+    (["tau=1e5"], "tau"),
+    (["mission.max_steps=0"], "mission.max_steps"),
+    (["mission.max_steps=2.5"], "mission.max_steps"),
 ]
 
 

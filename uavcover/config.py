@@ -26,7 +26,7 @@ from .params import (
     Sensor,
     Vehicle,
 )
-from .regions import Area, load_area, region_label
+from .regions import Area, check_entry_exit, load_area, region_label
 
 _P = PlannerSettings
 
@@ -82,7 +82,8 @@ class MissionConf:
     entry: EntryConf = field(default_factory=EntryConf)
     exit: ExitConf = field(default_factory=ExitConf)
     capture_radius_m: float = Scenario.capture_radius_m
-    max_steps: int = Scenario.max_steps
+    # null = derived from the budget: 2 x (level-flight endurance, or T_f) / step + 10
+    max_steps: Optional[int] = Scenario.max_steps
 
 
 @dataclass
@@ -211,9 +212,17 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     )
     area = load_area(str(c["region"]), str(c.get("no_fly") or ""))
     m = c["mission"]
-    entry, exit_xy = _entry_exit(area, m["entry"], m["exit"])
-    if int(m["max_steps"]) < 1:
-        raise ParameterError(f"mission.max_steps={m['max_steps']}: must be >= 1")
+    entry, exit_xy, sources = _entry_exit(area, m["entry"], m["exit"])
+    check_entry_exit(area.region, area.no_fly, (entry.x_m, entry.y_m), exit_xy, *sources)
+    max_steps = m["max_steps"]
+    if max_steps is not None:
+        max_steps = _finite(max_steps, "mission.max_steps")
+        if max_steps != int(max_steps) or max_steps < 1:
+            raise ParameterError(
+                f"mission.max_steps={m['max_steps']}: must be an integer >= 1, or null (derived "
+                "from the budget)"
+            )
+        max_steps = int(max_steps)
     frame = area.frame
     name = region_label(str(c["region"]))
     return Scenario(
@@ -228,7 +237,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         entry=entry,
         exit_xy=exit_xy,
         capture_radius_m=_finite(m["capture_radius_m"], "mission.capture_radius_m"),
-        max_steps=int(m["max_steps"]),
+        max_steps=max_steps,
     )
 
 
@@ -236,8 +245,29 @@ def _optional(value, name: str) -> float | None:
     return None if value is None else _finite(value, name)
 
 
-def _entry_exit(area: Area, entry_cfg: dict, exit_cfg: dict) -> tuple[Pose, tuple[float, float]]:
-    """Entry pose and exit point: the config's values, else the region file's, else corners."""
+DEFAULT_ENTRY = (
+    "the default entry (the region's corner nearest the lower-left of its bounding box)",
+    "; set mission.entry.x_m and mission.entry.y_m (or an entry Point in a GeoJSON file)",
+)
+DEFAULT_EXIT = (
+    "the default exit (the region's corner nearest the upper-left of its bounding box)",
+    "; set mission.exit.x_m and mission.exit.y_m (or an exit Point in a GeoJSON file)",
+)
+FILE_ENTRY = (
+    "the region file's entry Point",
+    "; move it, or set mission.entry.x_m and mission.entry.y_m",
+)
+FILE_EXIT = (
+    "the region file's exit Point",
+    "; move it, or set mission.exit.x_m and mission.exit.y_m",
+)
+
+
+def _entry_exit(
+    area: Area, entry_cfg: dict, exit_cfg: dict
+) -> tuple[Pose, tuple[float, float], tuple[tuple[str, str], tuple[str, str]]]:
+    """Entry pose and exit point: the config's values, else the region file's, else corners;
+    with where each came from, (label, hint), for the messages of ``check_entry_exit``."""
     region = area.region
     hull = region.convex_hull if region.geom_type == "MultiPolygon" else region
     corners = shapely.get_coordinates(hull.exterior if hasattr(hull, "exterior") else hull)
@@ -249,10 +279,14 @@ def _entry_exit(area: Area, entry_cfg: dict, exit_cfg: dict) -> tuple[Pose, tupl
 
     if area.entry is not None:
         ex, ey, eh = area.entry
+        entry_name = FILE_ENTRY
     else:
         (ex, ey), eh = corner(minx, miny), None
+        entry_name = DEFAULT_ENTRY
     x = _optional(entry_cfg["x_m"], "mission.entry.x_m")
     y = _optional(entry_cfg["y_m"], "mission.entry.y_m")
+    if x is not None or y is not None:
+        entry_name = ("mission.entry", "")
     ex, ey = ex if x is None else x, ey if y is None else y
     h = _optional(entry_cfg["heading_deg"], "mission.entry.heading_deg")
     if h is not None:
@@ -262,11 +296,16 @@ def _entry_exit(area: Area, entry_cfg: dict, exit_cfg: dict) -> tuple[Pose, tupl
         eh = math.atan2(c.y - ey, c.x - ex)
     if area.exit is not None:
         xx, xy = area.exit
+        exit_name = FILE_EXIT
     else:
         xx, xy = corner(minx, maxy)
+        exit_name = DEFAULT_EXIT
     x = _optional(exit_cfg["x_m"], "mission.exit.x_m")
     y = _optional(exit_cfg["y_m"], "mission.exit.y_m")
-    return Pose(ex, ey, eh), (xx if x is None else x, xy if y is None else y)
+    if x is not None or y is not None:
+        exit_name = ("mission.exit", "")
+    exit_xy = (xx if x is None else x, xy if y is None else y)
+    return Pose(ex, ey, eh), exit_xy, (entry_name, exit_name)
 
 
 def sim_settings(cfg: DictConfig) -> dict:

@@ -57,7 +57,17 @@ def sweep(x_m: np.ndarray, y_m: np.ndarray, radius_m: float) -> shapely.Polygon:
     coords = np.column_stack([x_m, y_m])
     if len(coords) == 1:
         return shapely.Point(coords[0]).buffer(radius_m, quad_segs=QUAD_SEGS)
+    if len(coords) > SWEEP_CHUNK:  # long paths: buffer pieces and union them (linear time)
+        starts = range(0, len(coords) - 1, SWEEP_CHUNK)
+        pieces = [shapely.LineString(coords[i : i + SWEEP_CHUNK + 1]) for i in starts]
+        return shapely.union_all(shapely.buffer(pieces, radius_m, quad_segs=QUAD_SEGS))
     return shapely.LineString(coords).buffer(radius_m, quad_segs=QUAD_SEGS)
+
+
+SWEEP_CHUNK = 128
+"""A path of more samples than this is buffered in pieces of this many segments and their union
+taken: the same area (to rounding), but GEOS's buffer of one long line that winds over itself
+(a long tau at a tight turn) grows much faster than linearly."""
 
 
 TILE_M = 200.0

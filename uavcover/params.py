@@ -283,6 +283,10 @@ def _choice(value: str, name: str, allowed: tuple[str, ...]) -> None:
     _require(value in allowed, name, "one of " + ", ".join(allowed), value)
 
 
+STEP_LIMIT_SLACK = 10
+"""Steps added to the derived ``Scenario.step_limit`` (for a budget of only a few steps)."""
+
+
 @dataclass(frozen=True)
 class Scenario:
     """Everything one mission needs: vehicle, sensor, battery, region, entry/exit, formulation."""
@@ -298,12 +302,17 @@ class Scenario:
     entry: Pose = Pose(10.0, 10.0, math.radians(45.0))
     exit_xy: tuple[float, float] = (10.0, 10.0 + PAPER_SQUARE_SIDE_M)
     capture_radius_m: float = 50.0
-    max_steps: int = 10_000
+    max_steps: int | None = None  # None: derived from the budget (``step_limit``)
 
     def __post_init__(self) -> None:
         _require(
             self.capture_radius_m > 0, "mission.capture_radius_m", "> 0 [m]", self.capture_radius_m
         )
+        if self.max_steps is not None:
+            _require(
+                self.max_steps >= 1, "mission.max_steps", ">= 1, or null (derived)", self.max_steps
+            )
+        self._check_budget()
         omax = self.vehicle.omega_max_rad_s
         s = self.settings
         if s.turn_rates == "discrete":
@@ -327,6 +336,83 @@ class Scenario:
                 f"<= w_max = {omax:.4f} rad/s (eq. 3)",
                 s.range_bound_rad_s,
             )
+
+    @property
+    def step_s(self) -> float:
+        """One planning step [s]: tau for ``rhc``, ``planner.guidance_s`` for a pattern."""
+        s = self.settings
+        return s.tau_s if s.planner == "rhc" else s.guidance_s
+
+    @property
+    def level_power_w(self) -> float:
+        """Straight-and-level power drawn from the battery under the chosen power law [W]."""
+        from .energy import PowerModel
+
+        s = self.settings
+        model = PowerModel.build(self.vehicle, self.battery, s.power_mode, s.power_law)
+        return float(model.power_w(1.0))
+
+    @property
+    def endurance_s(self) -> float:
+        """Level-flight endurance of the battery, E_total / P_level [s]: no flight lasts
+        longer (turns draw more than level flight)."""
+        return self.battery.usable_energy_j / self.level_power_w
+
+    @property
+    def budget_s(self) -> float:
+        """The longest the mission can last [s]: the endurance, and T_f under the time
+        constraint."""
+        s = self.settings
+        end = self.endurance_s
+        return min(end, s.duration_s) if s.constraint == "time" else end
+
+    @property
+    def step_limit(self) -> int:
+        """``max_steps`` if set, else twice the steps the budget can pay for, plus 10: a
+        bound that ends only a mission that outlives its budget (a bug), never a real one."""
+        if self.max_steps is not None:
+            return int(self.max_steps)
+        return int(math.ceil(2.0 * self.budget_s / self.step_s)) + STEP_LIMIT_SLACK
+
+    def _check_budget(self) -> None:
+        """One planning step must fit in the budget (the battery's level-flight endurance,
+        and T_f under the time constraint): a shorter budget flies nothing, a longer step can
+        never be flown whole. The key blamed is the budget's when it cannot pay even for a
+        step of the default length, else the step's (``tau`` or ``planner.guidance_s``)."""
+        s = self.settings
+        step = self.step_s
+        rhc = s.planner == "rhc"
+        step_key = "tau" if rhc else "planner.guidance_s"
+        default_step = PlannerSettings.tau_s if rhc else PlannerSettings.guidance_s
+        if s.constraint == "time" and s.duration_s < step - 1e-9:
+            if s.duration_s < min(step, default_step) - 1e-9:
+                raise ParameterError(
+                    f"constraint.duration_s={s.duration_s:g}: shorter than one planning step "
+                    f"({step_key}={step:g} s); allowed: >= {step:g} [s], or a shorter {step_key}"
+                )
+            raise ParameterError(
+                f"{step_key}={step:g}: one step is longer than the mission's T_f "
+                f"(constraint.duration_s={s.duration_s:g} s); allowed: <= {s.duration_s:g} [s]"
+            )
+        power, end = self.level_power_w, self.endurance_s
+        if end >= step - 1e-9:
+            return
+        b = self.battery
+        if end < min(step, default_step) - 1e-9:
+            per_mah = b.usable_energy_j / b.capacity_mah
+            need = power * step / per_mah
+            raise ParameterError(
+                f"battery.capacity_mah={b.capacity_mah:g}: holds {b.usable_energy_j:.3g} J, "
+                f"{end:.3g} s at the level power {power:.2f} W, less than one planning step "
+                f"({step_key}={step:g} s); allowed: >= {need:.3g} [mAh] at battery.voltage_v="
+                f"{b.voltage_v:g}, battery.motor_efficiency={b.motor_efficiency:g}, or a "
+                f"shorter {step_key}"
+            )
+        raise ParameterError(
+            f"{step_key}={step:g}: one step is longer than the whole budget, the battery's "
+            f"level-flight endurance of {end:.1f} s at {power:.2f} W; allowed: <= {end:.1f} [s] "
+            "(or a larger battery.capacity_mah)"
+        )
 
     @property
     def omega_bound_rad_s(self) -> float:

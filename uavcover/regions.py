@@ -157,7 +157,8 @@ def load_geojson(path: Path, field: str = "region") -> Area:
         if geom.geom_type == "Point":
             role = str(props.get("role", "")).lower()
             if role in ("entry", "exit"):
-                points[role] = (geom, props)
+                heading = _number(props, "heading_deg", f"{field}={str(path)!r}: feature {i}")
+                points[role] = (geom, heading)
             continue
         if geom.geom_type not in ("Polygon", "MultiPolygon"):
             raise ParameterError(
@@ -168,12 +169,16 @@ def load_geojson(path: Path, field: str = "region") -> Area:
     if not areas:
         raise ParameterError(f"{field}={str(path)!r}: no Polygon or MultiPolygon to cover")
     crs = _crs(doc, areas, path, field)
+    if crs == "EPSG:4326":  # one side of the antimeridian, so the centroid is the field's
+        shift = _longitude_shift(areas + zones + [p for p, _ in points.values()], path, field)
+        areas, zones = [shift(g) for g in areas], [shift(g) for g in zones]
+        points = {role: (shift(p), h) for role, (p, h) in points.items()}
     for g in areas + zones:
         check_region(g, f"{field}={str(path)!r}")
     union = shapely.union_all(areas)
     c = union.centroid
     if crs == "EPSG:4326":
-        frame = LocalFrame(c.x, c.y)
+        frame = LocalFrame((c.x + 180.0) % 360.0 - 180.0, c.y)
     else:
         from pyproj import Transformer
 
@@ -186,14 +191,71 @@ def load_geojson(path: Path, field: str = "region") -> Area:
     region = check_region(region, f"{field}={str(path)!r}")
     entry = exit_ = None
     if "entry" in points:
-        p, props = points["entry"]
+        p, heading = points["entry"]
         q = frame.to_local(p)
-        heading = props.get("heading_deg")
-        entry = (q.x, q.y, None if heading is None else math.radians(float(heading)))
+        entry = (q.x, q.y, None if heading is None else math.radians(heading))
     if "exit" in points:
         q = frame.to_local(points["exit"][0])
         exit_ = (q.x, q.y)
     return Area(region, no_fly, frame, entry, exit_)
+
+
+BOUNDARY_TOLERANCE_REL = 1e-6
+"""An entry this far outside the region, relative to its bounding-box diagonal, counts as on
+its boundary (floating-point points on an edge are a rounding off it)."""
+BOUNDARY_TOLERANCE_MIN_M = 1e-3
+"""... and never less than 1 mm."""
+
+
+def boundary_tolerance_m(region: BaseGeometry) -> float:
+    """How far outside ``region`` an entry may lie and still count as on its boundary [m]:
+    1e-6 of the bounding box's diagonal, at least 1 mm (1.1 mm on the paper's square)."""
+    minx, miny, maxx, maxy = region.bounds
+    return max(
+        BOUNDARY_TOLERANCE_MIN_M, BOUNDARY_TOLERANCE_REL * math.hypot(maxx - minx, maxy - miny)
+    )
+
+
+def check_entry_exit(
+    region: BaseGeometry,
+    no_fly: BaseGeometry,
+    entry_xy: tuple[float, float],
+    exit_xy: tuple[float, float],
+    entry_src: tuple[str, str] = ("mission.entry", ""),
+    exit_src: tuple[str, str] = ("mission.exit", ""),
+) -> None:
+    """The entry must lie in the region (within ``boundary_tolerance_m`` of it) and neither
+    entry nor exit in a no-fly zone; ``ParameterError`` naming where the point came from
+    (``src`` = (label, hint): the config key, the file's Point, or the default corner rule)."""
+    for (label, hint), (x, y) in ((entry_src, entry_xy), (exit_src, exit_xy)):
+        if not no_fly.is_empty and shapely.intersects_xy(no_fly, x, y):
+            zone = _part_at(no_fly, x, y)
+            raise ParameterError(
+                f"{label}=({x:g}, {y:g}): lies on or inside a no-fly zone (bounds "
+                f"{_rounded(zone.bounds)}); it must be outside every no-fly zone{hint}"
+            )
+    x, y = entry_xy
+    label, hint = entry_src
+    if shapely.intersects_xy(region, x, y):
+        return
+    gap = float(shapely.distance(region, shapely.Point(x, y)))
+    tol = boundary_tolerance_m(region)
+    if gap > tol:
+        raise ParameterError(
+            f"{label}=({x:g}, {y:g}): must lie inside the region or within {tol:.2g} m of its "
+            f"boundary; it is {gap:.3g} m outside (region bounds {_rounded(region.bounds)}){hint}"
+        )
+
+
+def _part_at(geom: BaseGeometry, x: float, y: float) -> BaseGeometry:
+    for part in getattr(geom, "geoms", [geom]):
+        if shapely.intersects_xy(part, x, y):
+            return part
+    return geom
+
+
+def _rounded(bounds) -> tuple[float, ...]:
+    return tuple(round(float(b), 2) for b in bounds)
 
 
 def _features(doc, path: Path, field: str) -> list[dict]:
@@ -234,6 +296,53 @@ def _crs(doc: dict, geoms: list[BaseGeometry], path: Path, field: str) -> str:
             "are not lon/lat and the file names no crs; GeoJSON must be WGS84 lon/lat (RFC 7946)"
         )
     return "EPSG:4326"
+
+
+def _number(props: dict, key: str, where: str) -> float | None:
+    """A numeric property (None when absent); ``ParameterError`` naming the file, the feature
+    and the property when it is not a finite number."""
+    value = props.get(key)
+    if value is None:
+        return None
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not ok or not math.isfinite(value):
+        raise ParameterError(
+            f"{where}: property {key!r} is {value!r}; allowed: a finite number (degrees "
+            "clockwise from north, e.g. 90 for east)"
+        )
+    return float(value)
+
+
+def _longitude_shift(geoms: list[BaseGeometry], path: Path, field: str):
+    """A function moving longitudes onto one side of the antimeridian when the geometries
+    straddle it (179.9 and -179.9 are 0.2 deg apart, not 359.8), so their centroid is the
+    field's; refuses a set of geometries wider than 180 deg of longitude (a polygon that
+    encloses a pole, or a continent), which no local frame holds."""
+    import numpy as np
+
+    lons = np.concatenate([shapely.get_coordinates(g)[:, 0] for g in geoms])
+    lons = np.sort(np.mod(lons, 360.0))
+    gaps = np.diff(np.concatenate([lons, [lons[0] + 360.0]]))
+    span = 360.0 - float(gaps.max())
+    if span > 180.0:
+        raise ParameterError(
+            f"{field}={str(path)!r}: the features span {span:.0f} deg of longitude (a polygon "
+            "around a pole, or wider than half the globe); allowed: a field within 180 deg of "
+            "longitude that does not enclose a pole (split it, or give it in a projected crs)"
+        )
+    raw = np.concatenate([shapely.get_coordinates(g)[:, 0] for g in geoms])
+    if float(raw.max() - raw.min()) <= 180.0:
+        return lambda g: g  # already on one side: leave the file's numbers as they are
+
+    def shift(g: BaseGeometry) -> BaseGeometry:
+        def f(coords):
+            out = coords.copy()
+            out[:, 0] = np.where(out[:, 0] < 0.0, out[:, 0] + 360.0, out[:, 0])
+            return out
+
+        return shapely.transform(g, f)
+
+    return shift
 
 
 def _truthy(value) -> bool:

@@ -1,0 +1,278 @@
+"""Issue 9, item 4: input that passed validation but crashed, hung or was silently wrong.
+
+Each case ends with one line naming the key and what is allowed, exit status 2 and no files
+(or, for a mission that ends before its exit or budget, a warning and exit status 3).
+"""
+
+import dataclasses
+import json
+import math
+import os
+import time
+
+import pytest
+import shapely
+from conftest import compose_scenario, run_cli
+from pyproj import Geod
+
+import uavcover.cli as cli
+from uavcover.params import Battery, ParameterError, PlannerSettings, Scenario
+from uavcover.planner import build_region, run_mission
+from uavcover.regions import boundary_tolerance_m, load_area
+
+KINEMATIC = ["sim=kinematic", "hydra.run.dir=run"]
+
+
+def one_line_exit_2(proc, *words):
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+    return lines[0]
+
+
+# --- budgets shorter than one step, and tau longer than the budget -------------------------
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["battery.capacity_mah=0.001"], ["battery.capacity_mah=0.001", ">= 31.4 [mAh]"]),
+        (["constraint=time", "constraint.duration_s=0.05"], ["constraint.duration_s", ">= 6"]),
+        (["tau=1e5"], ["tau=100000", "<= 420.0 [s]"]),
+    ],
+    ids=["battery", "T_f", "tau"],
+)
+def test_budget_shorter_than_a_step_is_bad_input(tmp_path, args, words):
+    one_line_exit_2(run_cli([*args, *KINEMATIC], tmp_path), *words)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_least_budget_that_flies_one_step_flies():
+    least = 6.0 * Scenario().level_power_w / (11.1 * 0.9 * 3.6)  # one tau at level power [mAh]
+    with pytest.raises(ParameterError, match="battery.capacity_mah"):
+        Scenario(battery=Battery(capacity_mah=least * 0.99))
+    s = Scenario(battery=Battery(capacity_mah=least * 1.01))
+    result = run_mission(s).summary()
+    assert result["end_reason"] == "energy" and result["steps"] >= 1
+
+
+def test_tau_over_the_budget_names_tau_and_a_pattern_names_guidance():
+    with pytest.raises(ParameterError, match=r"^tau=500: .*<= 420.0"):
+        Scenario(settings=PlannerSettings(tau_s=500.0, dt_s=0.1))
+    with pytest.raises(
+        ParameterError, match=r"^battery.capacity_mah=0.01: .*planner.guidance_s=0.5 s"
+    ):
+        compose_scenario(["planner=boustrophedon", "battery.capacity_mah=0.01"])
+    with pytest.raises(ParameterError, match=r"^tau=30: .*T_f"):
+        compose_scenario(["tau=30", "constraint=time", "constraint.duration_s=20"])
+
+
+def test_long_tau_stays_fast():
+    """tau = 100 s took 224 s for its 3 steps (every prefix of a 1000-sample step buffered)."""
+    s = Scenario(settings=PlannerSettings(tau_s=100.0), battery=Battery(capacity_mah=1100.0))
+    t0 = time.perf_counter()
+    result = run_mission(s)  # 210 s of endurance: two steps or so (was about 150 s)
+    assert time.perf_counter() - t0 < 15.0
+    assert len(result.steps) >= 2
+    cov = result.trajectory["covered_area_m2"]
+    assert (cov[1:] >= cov[:-1] - 1e-6).all()
+    assert result.summary()["coverage_pct"] == pytest.approx(
+        100 * cov[-1] / result.region.area, abs=0.05
+    )
+
+
+# --- unwritable or blocked run folders -------------------------------------------------------
+
+
+def test_run_dir_under_a_file(tmp_path):
+    (tmp_path / "afile").write_text("")
+    proc = run_cli(["sim=kinematic", "hydra.run.dir=afile/run"], tmp_path)
+    one_line_exit_2(proc, "hydra.run.dir", "Not a directory")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+@pytest.mark.parametrize("name", ["summary.json", "uavcover.log"])
+def test_run_dir_with_a_folder_where_a_file_goes(tmp_path, name):
+    (tmp_path / "run" / name).mkdir(parents=True)
+    proc = run_cli([*KINEMATIC, "tau=3"], tmp_path)
+    one_line_exit_2(proc, "hydra.run.dir", name)
+    assert [p.name for p in (tmp_path / "run").iterdir()] == [name]  # nothing of the run
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only folder")
+def test_read_only_run_dir(tmp_path):
+    (tmp_path / "ro").mkdir()
+    (tmp_path / "ro").chmod(0o555)
+    try:
+        proc = run_cli(["sim=kinematic", "hydra.run.dir=ro/run"], tmp_path)
+        one_line_exit_2(proc, "hydra.run.dir")
+        assert list((tmp_path / "ro").iterdir()) == []
+    finally:
+        (tmp_path / "ro").chmod(0o755)
+
+
+def test_outputs_are_all_or_none(tmp_path, monkeypatch):
+    """A move that fails half-way undoes the moves made and puts the old files back."""
+    s = Scenario(max_steps=2)
+    result = run_mission(s)
+    out = tmp_path / "run"
+    cli.write_outputs(result, out, plot=False)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    real, calls = os.replace, []
+
+    def flaky(src, dst):
+        calls.append(dst)
+        if len(calls) == 5:  # the third file's move (each is: old aside, new in)
+            raise OSError(28, "No space left on device", str(dst))
+        return real(src, dst)
+
+    monkeypatch.setattr(cli.os, "replace", flaky)
+    other = run_mission(dataclasses.replace(s, max_steps=3))
+    with pytest.raises(cli.RunDirError, match="hydra.run.dir.*No space left"):
+        cli.write_outputs(other, out, plot=False)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+# --- GeoJSON properties ----------------------------------------------------------------------
+
+SQUARE = [[8.0, 47.0], [8.01, 47.0], [8.01, 47.01], [8.0, 47.01], [8.0, 47.0]]
+
+
+def geojson(tmp_path, rings, *points, name="field.geojson"):
+    feats = [
+        {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [r]}}
+        for r in rings
+    ]
+    for coords, props in points:
+        feats.append(
+            {
+                "type": "Feature",
+                "properties": props,
+                "geometry": {"type": "Point", "coordinates": coords},
+            }
+        )
+    path = tmp_path / name
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": feats}))
+    return path
+
+
+def test_non_numeric_heading_names_file_feature_and_property(tmp_path):
+    src = tmp_path / "in"
+    src.mkdir()
+    path = geojson(src, [SQUARE], ([8.0, 47.0], {"role": "entry", "heading_deg": "north"}))
+    work = tmp_path / "work"
+    work.mkdir()
+    line = one_line_exit_2(run_cli([f"region={path}", *KINEMATIC], work), "field.geojson")
+    assert "feature 1" in line and "'heading_deg'" in line and "'north'" in line
+    assert list(work.iterdir()) == []
+
+
+@pytest.mark.parametrize("bad", [True, None, [90], "NaN"])
+def test_other_non_numbers_in_heading(tmp_path, bad):
+    props = {"role": "entry", "heading_deg": bad}
+    path = geojson(tmp_path, [SQUARE], ([8.0, 47.0], props))
+    if bad is None:  # null: no heading given, the default applies
+        assert load_area(str(path)).entry[2] is None
+        return
+    if bad == "NaN":
+        path.write_text(path.read_text().replace('"NaN"', "NaN"))  # Python's json reads it
+    with pytest.raises(ParameterError, match="feature 1: property 'heading_deg'"):
+        load_area(str(path))
+
+
+# --- antimeridian and poles ------------------------------------------------------------------
+
+
+def geodesic_area(ring):
+    lon, lat = zip(*ring, strict=True)
+    return abs(Geod(ellps="WGS84").polygon_area_perimeter(lon, lat)[0])
+
+
+def test_a_field_across_the_antimeridian_is_flown_where_it_is(tmp_path):
+    """It was a 9.7 km^2 distortion 17,790 km from its origin."""
+    ring = [[179.995, -16.0], [-179.995, -16.0], [-179.995, -15.99], [179.995, -15.99]]
+    path = geojson(tmp_path, [[*ring, ring[0]]], ([179.996, -15.999], {"role": "entry"}))
+    area = load_area(str(path))
+    shifted = [[x % 360.0, y] for x, y in ring]
+    assert area.region.area == pytest.approx(geodesic_area(shifted), rel=1e-4)
+    assert abs(area.frame.lon0) == pytest.approx(180.0) and area.frame.lat0 == pytest.approx(
+        -15.995
+    )
+    assert max(abs(b) for b in area.region.bounds) < 600  # about its own centroid
+    assert area.region.contains(shapely.Point(area.entry[:2]))
+
+
+def test_a_field_near_the_pole_keeps_its_area_and_one_around_it_is_refused(tmp_path):
+    ring = [[0, 89.95], [40, 89.95], [40, 89.96], [0, 89.96], [0, 89.95]]
+    area = load_area(str(geojson(tmp_path, [ring], name="near_pole.geojson")))
+    assert area.region.area == pytest.approx(geodesic_area(ring), rel=1e-4)
+    around = [[-180, 89.9], [-90, 89.9], [0, 89.9], [90, 89.9], [180, 89.9], [-180, 89.9]]
+    path = geojson(tmp_path, [around], name="around_pole.geojson")
+    with pytest.raises(ParameterError, match="around_pole.geojson.*deg of longitude"):
+        load_area(str(path))
+
+
+# --- entries on the boundary, in a no-fly zone, and the default corner ----------------------
+
+
+def test_boundary_entries_are_accepted_within_the_tolerance():
+    """9 of 30 random points on the boundary were rejected (rounding puts them off it)."""
+    wkt = "POLYGON ((0 0, 613.7 41.3, 700 512.9, 91.1 633.3, 0 0))"
+    ring = shapely.from_wkt(wkt).exterior
+    tol = boundary_tolerance_m(shapely.from_wkt(wkt))
+    assert tol == pytest.approx(1e-3)
+    for f in [i / 30 for i in range(30)]:
+        p = ring.interpolate(f, normalized=True)
+        s = compose_scenario(
+            [f"region='{wkt}'", f"mission.entry.x_m={p.x!r}", f"mission.entry.y_m={p.y!r}"]
+        )
+        build_region(s)
+    with pytest.raises(ParameterError, match=r"mission.entry.*within 0.001 m.*outside"):
+        compose_scenario([f"region='{wkt}'", "mission.entry.x_m=-0.01", "mission.entry.y_m=0"])
+
+
+ZONE = "POLYGON ((100 100, 300 100, 300 300, 100 300, 100 100))"
+
+
+def test_an_entry_in_a_no_fly_zone_is_blamed_on_the_zone():
+    with pytest.raises(ParameterError) as err:
+        compose_scenario([f"no_fly='{ZONE}'", "mission.entry.x_m=200", "mission.entry.y_m=200"])
+    msg = str(err.value)
+    assert (
+        msg.startswith("mission.entry=(200, 200): lies on or inside a no-fly zone")
+        and "region" not in msg
+    )
+
+
+def test_a_default_entry_is_blamed_on_the_default_rule():
+    zone = "POLYGON ((0 0, 60 0, 60 60, 0 60, 0 0))"  # over the paper's (10, 10) corner
+    with pytest.raises(ParameterError) as err:
+        compose_scenario([f"no_fly='{zone}'"])
+    msg = str(err.value)
+    assert msg.startswith("the default entry (the region's corner nearest the lower-left")
+    assert "set mission.entry.x_m and mission.entry.y_m" in msg
+
+
+# --- max_steps -------------------------------------------------------------------------------
+
+
+def test_max_steps_is_derived_from_the_budget():
+    paper = Scenario()
+    assert paper.max_steps is None
+    assert paper.step_limit == math.ceil(2 * 420.0 / 6.0) + 10
+    big = compose_scenario(["planner=boustrophedon", "battery.capacity_mah=20000"])
+    assert big.step_limit * big.step_s >= 2 * big.endurance_s  # 5000 s used to stop it
+    assert compose_scenario(["mission.max_steps=7"]).step_limit == 7
+    with pytest.raises(ParameterError, match="mission.max_steps"):
+        compose_scenario(["mission.max_steps=0"])
+
+
+def test_a_mission_stopped_by_max_steps_warns_and_exits_3(tmp_path):
+    proc = run_cli([*KINEMATIC, "mission.max_steps=2", "plot=false"], tmp_path)
+    assert proc.returncode == 3, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("uavcover: warning: ")
+    assert "mission.max_steps=2" in lines[0] and "% of the battery left" in lines[0]
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["end_reason"] == "max_steps"
