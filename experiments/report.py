@@ -581,11 +581,10 @@ def envelope_section(results: Path) -> list[str]:
         "max tracking error A [%] | within targets |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for csv in sorted(results.glob("*.csv")):  # every experiment's table
-        frame = load(results, csv.stem) if "run_key" in pd.read_csv(csv, nrows=0) else None
-        if frame is None or frame.empty or "max_load_factor" not in frame:
+    for name in sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml")):
+        frame = load(results, name)  # every named experiment's table (not ad-hoc sweeps)
+        if frame.empty or "max_load_factor" not in frame:
             continue
-        name = csv.stem
         six = frame[frame["sim"] == "sixdof"]
         n, bank = six["max_load_factor"].max(), six["max_bank_deg"].max()
         dz, dv = six["max_altitude_error_m"].max(), six["max_airspeed_error_m_s"].max()

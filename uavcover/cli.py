@@ -12,6 +12,7 @@ import logging
 import os
 import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import hydra
@@ -30,6 +31,10 @@ CONF_DIR = str(
     Path(__file__).resolve().parent.parent / "conf"
 )  # the repo's conf/ (editable install)
 EXIT_BAD_INPUT = 2
+EXIT_ABNORMAL_END = 3
+"""A mission that ended other than at the exit or with its budget spent (``max_steps``, or
+``stall`` on the 6-DOF): its files are written, a warning says why, and the exit status is 3."""
+NORMAL_ENDS = ("exit", "energy", "time")
 OUTPUT_FILES = (
     "trajectory.csv",
     "summary.json",
@@ -59,19 +64,30 @@ def make_executor(scenario, sim: dict):
     return None
 
 
-def fly(scenario, sim: dict) -> MissionResult:
-    """Fly a validated scenario on the ``sim`` group's executor, labelled for the outputs."""
+def fly(scenario, sim: dict, progress=None) -> MissionResult:
+    """Fly a validated scenario on the ``sim`` group's executor, labelled for the outputs
+    (``progress``: ``run_mission``'s per-step hook, e.g. ``progress.mission_progress``)."""
     from .planner import build_region, run_mission
 
     build_region(scenario)  # fail on a bad region before any flying
-    result = run_mission(scenario, make_executor(scenario, sim))
+    result = run_mission(scenario, make_executor(scenario, sim), progress=progress)
     result.labels.update(sim=sim["kind"], region=scenario.region_name)
     return result
 
 
-def run_mission_from_config(cfg: DictConfig) -> MissionResult:
-    """Validate the config and fly its mission (no files written)."""
-    return fly(build_scenario(cfg), sim_settings(cfg))
+def run_mission_from_config(cfg: DictConfig, progress: bool = True) -> MissionResult:
+    """Validate the config and fly its mission (no files written); on a terminal, a
+    mission that runs longer than a few seconds shows a progress bar on stderr."""
+    from .progress import mission_progress
+
+    scenario = build_scenario(cfg)
+    sim = sim_settings(cfg)
+    bar = mission_progress(scenario) if progress else None
+    try:
+        return fly(scenario, sim, progress=bar)
+    finally:
+        if bar is not None:
+            bar.close()
 
 
 def export_settings(cfg: DictConfig) -> dict:
@@ -91,21 +107,66 @@ def export_settings(cfg: DictConfig) -> dict:
     return out
 
 
-def write_outputs(
-    result: MissionResult, out_dir: Path, plot: bool = True, export: dict | None = None
-) -> dict:
-    """Write the run's files (``OUTPUT_FILES``); all or none (temp files, then rename)."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    summary = result.summary()
-    frame = result.to_frame()
-    export = {**DEFAULT_EXPORT, **(export or {})}
-    sixdof = summary.get("sim") == "sixdof"
-    names = tuple(
+class RunDirError(ParameterError):
+    """The run folder cannot take the run's files (unwritable, or a name there is a folder)."""
+
+
+def output_names(plot: bool, sixdof: bool) -> tuple[str, ...]:
+    """The ``OUTPUT_FILES`` a run writes: no PNGs without ``plot``, tracking.png on the 6-DOF."""
+    return tuple(
         n
         for n in OUTPUT_FILES
         if (plot or not n.endswith(".png")) and (sixdof or n != "tracking.png")
     )
-    temps = {name: out_dir / f".partial-{name}" for name in names}
+
+
+def check_run_dir(out_dir: Path, names: tuple[str, ...]) -> None:
+    """Fail before flying if ``out_dir`` cannot take ``names``: each is absent or a file, and
+    a file can be created there. ``RunDirError`` naming ``hydra.run.dir``."""
+    for name in names:
+        dest = out_dir / name
+        if (dest.exists() or dest.is_symlink()) and not dest.is_file():
+            raise RunDirError(
+                f"hydra.run.dir={str(out_dir)!r}: {name} there is not a file (a folder or a "
+                "broken link); allowed: a folder where the run's files can be written (remove "
+                "it, or choose another hydra.run.dir)"
+            )
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".probe-", dir=out_dir)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as ex:
+        raise RunDirError(_run_dir_message(out_dir, ex)) from None
+
+
+def _run_dir_message(where: Path | str, ex: OSError) -> str:
+    name = Path(ex.filename).name if getattr(ex, "filename", None) else ""
+    what = f"{name}: " if name and Path(ex.filename) != Path(where) else ""
+    return (
+        f"hydra.run.dir={str(where)!r}: cannot write the run's files there "
+        f"({what}{ex.strerror or type(ex).__name__}); allowed: a folder you can write"
+    )
+
+
+def write_outputs(
+    result: MissionResult, out_dir: Path, plot: bool = True, export: dict | None = None
+) -> dict:
+    """Write the run's files (``output_names``), all or none: every file is written into a
+    staging folder inside ``out_dir`` first, and moved into place only when all are written;
+    a move that fails puts back what was there. ``RunDirError`` when ``out_dir`` cannot take
+    them (nothing of this run is left then)."""
+    summary = result.summary()
+    frame = result.to_frame()
+    export = {**DEFAULT_EXPORT, **(export or {})}
+    sixdof = summary.get("sim") == "sixdof"
+    names = output_names(plot, sixdof)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        check_run_dir(out_dir, names)
+        stage = Path(tempfile.mkdtemp(prefix=".partial-", dir=out_dir))
+    except OSError as ex:
+        raise RunDirError(_run_dir_message(out_dir, ex)) from None
+    temps = {name: stage / name for name in names}
     try:
         frame.to_csv(temps["trajectory.csv"], index=False, float_format="%.6f")
         temps["summary.json"].write_text(json.dumps(summary, indent=2) + "\n")
@@ -116,12 +177,34 @@ def write_outputs(
 
                 plot_tracking(frame, summary, temps["tracking.png"])
         _export(result, summary, frame, export, temps["mission.geojson"], temps["mission.plan"])
-        for name, tmp in temps.items():
-            tmp.replace(out_dir / name)
+        _commit(stage, out_dir, names)
+    except OSError as ex:
+        raise RunDirError(_run_dir_message(out_dir, ex)) from None
     finally:
-        for tmp in temps.values():
-            tmp.unlink(missing_ok=True)
+        shutil.rmtree(stage, ignore_errors=True)
     return summary
+
+
+def _commit(stage: Path, out_dir: Path, names: tuple[str, ...]) -> None:
+    """Move the staged files into ``out_dir``; on any failure undo the moves made so far and
+    put back the files they replaced, then re-raise."""
+    replaced: list[tuple[Path, Path]] = []
+    placed: list[Path] = []
+    try:
+        for name in names:
+            dest = out_dir / name
+            if dest.exists() or dest.is_symlink():
+                old = stage / f"old-{name}"
+                os.replace(dest, old)
+                replaced.append((old, dest))
+            os.replace(stage / name, dest)
+            placed.append(dest)
+    except OSError:
+        for dest in placed:
+            dest.unlink(missing_ok=True)
+        for old, dest in replaced:
+            os.replace(old, dest)
+        raise
 
 
 DEFAULT_EXPORT = {**dataclasses.asdict(ExportConf()), "altitude_m": SimConf.altitude_m}
@@ -197,26 +280,35 @@ def _relative(path: Path) -> str:
 
 
 def _sweep_job(cfg: DictConfig, out_dir: Path) -> dict:
-    """One job of a sweep: fly it (or take it from the cache) and record its row; never raise."""
+    """One job of a sweep: fly it (or take it from the verified cache) and record its row;
+    never raise. The run is flown into a temporary cache entry under the key's lock, so a
+    concurrent sweep needing the same run waits for it and a killed worker leaves nothing
+    half-written; ``out_dir`` (Hydra's job folder) gets a copy."""
     from .planner import build_region
-    from .sweep import RunCache, append_row, failed_row, run_key, summary_row
+    from .sweep import RunCache, SweepState, failed_row, job_columns, run_key, summary_row
 
+    hc = HydraConfig.get()
+    state, num = SweepState(Path(hc.sweep.dir)), int(hc.job.num)
+    overrides = list(hc.overrides.task)
+    state.mark_started(num)
+    _injected_fault(overrides)
     results_dir, experiment = Path(cfg.results_dir), str(cfg.experiment_name)
     cache = RunCache(results_dir)
-    hit = False
+    hit, scenario = False, None
     try:
         scenario = build_scenario(cfg)
         sim = sim_settings(cfg)
         export = export_settings(cfg)
         build_region(scenario)
         key = run_key(scenario, {**sim, "export": export})  # the exports are cached too
-        summary = cache.get(key)
-        if summary is not None:
-            hit = True
+        with cache.lock(key):
+            summary = cache.get(key)  # None for a missing or damaged entry (logged)
+            hit = summary is not None
+            if not hit:
+                with cache.build(key) as entry:
+                    result = fly(scenario, sim)
+                    summary = write_outputs(result, entry, plot=bool(cfg.plot), export=export)
             cache.restore(key, out_dir)
-        else:
-            summary = write_outputs(fly(scenario, sim), out_dir, plot=bool(cfg.plot), export=export)
-            cache.put(key, out_dir)
         row = {
             "experiment": experiment,
             "run_key": key,
@@ -227,17 +319,25 @@ def _sweep_job(cfg: DictConfig, out_dir: Path) -> dict:
         }
     except Exception as ex:  # a failing run is recorded; the sweep goes on
         log.error("run failed: %s: %s", type(ex).__name__, ex)
-        try:
-            row = {"experiment": experiment, "run_key": "", **failed_row(cfg, ex)}
-        except Exception:
-            row = {
-                "experiment": experiment,
-                "run_key": "",
-                "status": "failed",
-                "error": f"{type(ex).__name__}: {ex}",
-            }
-    append_row(results_dir, experiment, row, cached=hit)
+        row = {"experiment": experiment, "run_key": "", **failed_row(cfg, ex, scenario)}
+    try:
+        for k, v in job_columns(cfg, overrides, state.meta.get("swept", [])).items():
+            row.setdefault(k, v)
+    except Exception as ex:
+        log.warning("no swept-key columns for this job: %s: %s", type(ex).__name__, ex)
+    row.update(job=num, cached=hit)
+    state.append_row(row)
     return row
+
+
+def _injected_fault(overrides: list[str]) -> None:
+    """Fault injection for the tests: a job whose overrides include the one named by
+    ``UAVCOVER_TEST_KILL_JOB`` kills its own worker process, as the OOM killer would."""
+    target = os.environ.get("UAVCOVER_TEST_KILL_JOB")
+    if target and target in overrides:
+        import signal
+
+        os.kill(os.getpid(), signal.SIGKILL)
 
 
 def _remove_run_dir(out_dir: Path) -> None:
@@ -248,7 +348,8 @@ def _remove_run_dir(out_dir: Path) -> None:
     """
     shutil.rmtree(out_dir / ".hydra", ignore_errors=True)
     for f in out_dir.glob("*.log"):
-        f.unlink(missing_ok=True)
+        if f.is_file():
+            f.unlink(missing_ok=True)
     default_root = (Path.cwd() / "outputs").resolve()
     d = out_dir.resolve()
     while True:
@@ -268,11 +369,12 @@ def _app(cfg: DictConfig) -> dict:
         return _sweep_job(cfg, out_dir)
     try:
         export = export_settings(cfg)
+        check_run_dir(out_dir, output_names(bool(cfg.plot), cfg.sim.kind == "sixdof"))
         result = run_mission_from_config(cfg)
+        summary = write_outputs(result, out_dir, plot=bool(cfg.plot), export=export)
     except ParameterError as ex:
         _remove_run_dir(out_dir)
         _fail(str(ex))  # SystemExit passes Hydra's job runner, which would log a traceback
-    summary = write_outputs(result, out_dir, plot=bool(cfg.plot), export=export)
     log.info(
         "coverage %.1f %%, exit distance %.1f m, %s, %d steps, %.2f s wall -> %s",
         summary["coverage_pct"],
@@ -282,7 +384,53 @@ def _app(cfg: DictConfig) -> dict:
         summary["wall_time_s"],
         out_dir,
     )
+    if summary["end_reason"] not in NORMAL_ENDS:
+        sys.stderr.write(f"uavcover: warning: {_abnormal_end(result, summary)}\n")
+        raise SystemExit(EXIT_ABNORMAL_END)
     return summary
+
+
+def _abnormal_end(result: MissionResult, summary: dict) -> str:
+    """One line on why the mission ended before its exit or its budget."""
+    sc = result.scenario
+    left = 100.0 * summary["energy_left_j"] / summary["energy_budget_j"]
+    at = f"at t = {summary['duration_s']:.1f} s with {left:.0f} % of the battery left"
+    if summary["end_reason"] == "max_steps":
+        what = (
+            f"the mission stopped at mission.max_steps={sc.step_limit} steps {at}, before "
+            "reaching the exit or spending its budget; raise mission.max_steps or leave it null "
+            "(derived from the budget)"
+        )
+    elif summary["end_reason"] == "stall":
+        what = (
+            f"the aircraft stalled (angle of attack above the airframe's stall angle) {at}; the "
+            "mission ended there"
+        )
+    else:
+        what = f"the mission ended by {summary['end_reason']} {at}"
+    return f"{what}; files written; exit status {EXIT_ABNORMAL_END}"
+
+
+def _run_dir_failure(ex: BaseException) -> str | None:
+    """The one line for Hydra failing to set up the run folder (create it, open its log, or
+    save its config copies), or None if ``ex`` is something else. What Hydra made is removed."""
+    err = ex
+    while err is not None and not isinstance(err, OSError):
+        err = err.__cause__ or err.__context__
+    if err is None or not getattr(err, "filename", None):
+        return None
+    if not isinstance(ex, OSError) and "Unable to configure handler" not in str(ex):
+        return None
+    path = Path(err.filename)
+    if path.suffix == ".log":
+        run_dir = path.parent
+    elif ".hydra" in path.parts:
+        run_dir = Path(*path.parts[: path.parts.index(".hydra")])
+    else:
+        run_dir = None  # the folder itself could not be made
+    if run_dir is not None and run_dir.is_dir():
+        _remove_run_dir(run_dir)
+    return _run_dir_message(run_dir if run_dir is not None else path, err)
 
 
 def _one_line(ex: BaseException) -> str:
@@ -331,6 +479,11 @@ def main(argv: list[str] | None = None) -> None:
         OmegaConfBaseException,
     ) as ex:
         _fail(_one_line(ex))
+    except (OSError, ValueError) as ex:  # Hydra setting up the run folder
+        message = _run_dir_failure(ex)
+        if message is None:
+            raise
+        _fail(message)
     from .sweep import LAST_SWEEP
 
     if LAST_SWEEP.get("failed"):

@@ -16,7 +16,7 @@ import numpy as np
 import shapely
 from scipy.optimize import minimize_scalar
 
-from .coverage import QUAD_SEGS, CoverageMap, Window, check_region, parse_region
+from .coverage import QUAD_SEGS, CoverageMap, Window, check_region, parse_region, sweep
 from .dubins import to_point_length
 from .energy import PowerModel, drain
 from .kinematics import TurnModel, load_factor
@@ -217,20 +217,13 @@ class Airspace:
 
 
 def build_region(scenario: Scenario):
-    """The scenario's region, checked, with the entry inside it and outside any no-fly zone."""
+    """The scenario's region, checked, with the entry inside it (within
+    ``regions.boundary_tolerance_m`` of it) and entry and exit outside any no-fly zone."""
+    from .regions import check_entry_exit
+
     region = check_region(parse_region(scenario.region_wkt))
     e = scenario.entry
-    if not shapely.intersects_xy(region, e.x_m, e.y_m):
-        raise ParameterError(
-            f"mission.entry=({e.x_m:g}, {e.y_m:g}): must lie inside the region "
-            f"(bounds {tuple(round(b, 2) for b in region.bounds)})"
-        )
-    zones = build_no_fly(scenario)
-    for name, (x, y) in (("entry", (e.x_m, e.y_m)), ("exit", scenario.exit_xy)):
-        if not zones.is_empty and shapely.intersects_xy(zones, x, y):
-            raise ParameterError(
-                f"mission.{name}=({x:g}, {y:g}): lies inside a no-fly zone; it must be outside"
-            )
+    check_entry_exit(region, build_no_fly(scenario), (e.x_m, e.y_m), scenario.exit_xy)
     return region
 
 
@@ -253,7 +246,7 @@ def make_planner(scenario: Scenario, coverage: CoverageMap, turn_model: TurnMode
 
 
 def run_mission(
-    scenario: Scenario, executor: Executor | None = None, planner=None
+    scenario: Scenario, executor: Executor | None = None, planner=None, progress=None
 ) -> MissionResult:
     """Fly one mission: plan a step, fly it on ``executor``, replan from where the vehicle is.
 
@@ -283,7 +276,7 @@ def run_mission(
     def record(name: str, values) -> None:
         columns.setdefault(name, []).append(np.asarray(values, dtype=float))
 
-    for k in range(1, scenario.max_steps + 1):
+    for k in range(1, scenario.step_limit + 1):
         if s.constraint == "time" and t >= s.duration_s - 1e-9:
             reason = "time"
             break
@@ -344,8 +337,16 @@ def run_mission(
         rates = flight.get("omega_ref_rad_s")
         omega_now = decision.omega_rad_s if rates is None else float(rates[n - 1])
         state = Pose(float(fx[-1]), float(fy[-1]), float(flight["psi_rad"][n - 1]), omega_now)
+        if progress is not None:  # the caller's hook, once a step: progress(t_s, energy_j)
+            progress(t, energy)
         if reason in ("energy", "time", "exit", "stall"):
             break
+    if not columns:  # the budget could not pay for one integration step (the planner's turn)
+        raise ParameterError(
+            f"the budget flies not one integration step (dt_s={s.dt_s:g} s) of the first turn "
+            f"({scenario.battery.usable_energy_j:.3g} J, T_f {s.duration_s:g} s); allowed: a "
+            "larger battery.capacity_mah (or constraint.duration_s)"
+        )
     trajectory = {name: np.concatenate(parts) for name, parts in columns.items()}
     return MissionResult(
         scenario=scenario,
@@ -361,10 +362,21 @@ def run_mission(
     )
 
 
+PREFIX_EXACT = 128
+"""Steps of up to this many samples get every prefix's new area exactly; a longer step (tau
+above 12.8 s at dt_s = 0.1 s) gets it at this many evenly spaced prefixes, interpolated
+between them, so the cost of a step grows linearly with its length, not quadratically."""
+
+
 def _prefix_new_area(x: np.ndarray, y: np.ndarray, radius_m: float, window: Window) -> np.ndarray:
     """New area covered by each prefix of a flown step (for the per-sample trajectory column)."""
     if window.uncovered.is_empty:
         return np.zeros(len(x) - 1)
+    n = len(x) - 1
+    if n > PREFIX_EXACT:
+        ends = np.unique(np.linspace(1, n, PREFIX_EXACT).round().astype(int))
+        swept = np.array([sweep(x[: i + 1], y[: i + 1], radius_m) for i in ends], dtype=object)
+        return np.interp(np.arange(1, n + 1), ends, window.new_areas(swept))
     counts = np.arange(2, len(x) + 1)  # prefix i holds samples 0..i
     idx = np.concatenate([np.arange(c) for c in counts])
     lines = shapely.linestrings(x[idx], y[idx], indices=np.repeat(np.arange(len(counts)), counts))
