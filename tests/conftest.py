@@ -16,6 +16,14 @@ from uavcover.params import PlannerSettings, Scenario
 
 REPO = Path(__file__).resolve().parent.parent
 
+GROUPS = {  # the formulation's config groups and their options: 32 combinations
+    "turn_rates": ["range", "discrete"],
+    "cost": ["decision", "no_decision"],
+    "constraint": ["energy", "time"],
+    "power": ["maneuver", "constant"],
+    "sim": ["kinematic", "sixdof"],
+}
+
 
 @pytest.fixture
 def paper() -> Scenario:

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import shapely
-from conftest import compose_config, compose_scenario, run_cli
+from conftest import GROUPS, compose_config, compose_scenario, run_cli
 
 from uavcover.cli import run_mission_from_config
 from uavcover.coverage import sweep
@@ -63,15 +63,6 @@ def test_default_command_flies_the_paper_mission(tmp_path):
     assert summary["duration_s"] == pytest.approx(frame["t_s"].iloc[-1], abs=1e-6)
     assert np.all(np.diff(frame["t_s"]) > 0)
     assert not list(run.glob(".partial-*"))
-
-
-GROUPS = {
-    "turn_rates": ["range", "discrete"],
-    "cost": ["decision", "no_decision"],
-    "constraint": ["energy", "time"],
-    "power": ["maneuver", "constant"],
-    "sim": ["kinematic", "sixdof"],
-}
 
 
 @pytest.mark.parametrize(

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import compose_config
+from conftest import GROUPS, compose_config
 
 from uavcover import tracking
 from uavcover.cli import run_mission_from_config
@@ -88,13 +88,6 @@ def test_a_reversal_heavy_planner_mission_stays_in_the_envelope_and_tracks_its_p
     assert np.max(np.abs(result.trajectory["airspeed_m_s"] - V)) <= 0.5
 
 
-GROUPS = {
-    "turn_rates": ["range", "discrete"],
-    "cost": ["decision", "no_decision"],
-    "constraint": ["energy", "time"],
-    "power": ["maneuver", "constant"],
-    "sim": ["kinematic", "sixdof"],
-}
 COMBINATIONS = list(itertools.product(*GROUPS.values()))
 
 
