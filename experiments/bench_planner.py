@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from uavcover import planner as planner_mod
-from uavcover.params import PlannerSettings, Scenario
+from uavcover.params import PlannerSettings, RhcSettings, Scenario
 from uavcover.planner import run_mission
 
 
@@ -34,7 +34,7 @@ def candidate_times(tau_s: float) -> list[float]:
 
     planner_mod.Planner.evaluate = timed
     try:
-        run_mission(Scenario(settings=PlannerSettings(tau_s=tau_s)))
+        run_mission(Scenario(settings=PlannerSettings(rhc=RhcSettings(tau_s=tau_s))))
     finally:
         planner_mod.Planner.evaluate = original
     return times
@@ -56,7 +56,7 @@ def main() -> None:
         emit(
             "candidate_eval_p95", float(np.percentile(t, 95)), "ms", tau_s=tau, n=len(t), **machine
         )
-    scenario = Scenario(settings=PlannerSettings(tau_s=2.0))
+    scenario = Scenario(settings=PlannerSettings(rhc=RhcSettings(tau_s=2.0)))
     run_mission(scenario)  # warm imports and caches
     walls = []
     for _ in range(5):
@@ -75,7 +75,7 @@ def main() -> None:
 
     from uavcover.sixdof import SixDofAircraft
 
-    scenario = Scenario(settings=PlannerSettings(tau_s=6.0))
+    scenario = Scenario(settings=PlannerSettings(rhc=RhcSettings(tau_s=6.0)))
     walls = []
     for _ in range(3):
         t0 = time.perf_counter()  # the aircraft's set-up (trim, gain design) counts too

@@ -33,11 +33,11 @@ def timed(cmd: list[str]) -> float:
 
 def _missions(tau: float) -> float:
     """Wall time of three 6-DOF paper missions in this process [s]."""
-    from uavcover.params import PlannerSettings, Scenario
+    from uavcover.params import PlannerSettings, RhcSettings, Scenario
     from uavcover.planner import run_mission
     from uavcover.sixdof import SixDofAircraft
 
-    sc = Scenario(settings=PlannerSettings(tau_s=tau, range_bound_rad_s=0.3142))
+    sc = Scenario(settings=PlannerSettings(rhc=RhcSettings(tau_s=tau), range_bound_rad_s=0.3142))
     t0 = time.perf_counter()
     for _ in range(3):
         run_mission(sc, SixDofAircraft(speed_m_s=sc.vehicle.speed_m_s, tau_s=tau))

@@ -12,7 +12,7 @@ from hydra import compose, initialize_config_dir
 
 from uavcover.cli import CONF_DIR
 from uavcover.config import build_scenario, register_configs
-from uavcover.params import PlannerSettings, Scenario
+from uavcover.params import PlannerSettings, RhcSettings, Scenario
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -31,9 +31,15 @@ def paper() -> Scenario:
     return Scenario()
 
 
+RHC_FIELDS = set(RhcSettings.__dataclass_fields__)
+
+
 def scenario_with(**settings) -> Scenario:
-    """The paper's scenario with some planner settings changed."""
-    return Scenario(settings=PlannerSettings(**settings))
+    """The paper's scenario with some planner settings changed (the receding horizon's own,
+    ``RhcSettings``, and the shared ones, ``PlannerSettings``, by name)."""
+    rhc = RhcSettings(**{k: v for k, v in settings.items() if k in RHC_FIELDS})
+    shared = {k: v for k, v in settings.items() if k not in RHC_FIELDS}
+    return Scenario(settings=PlannerSettings(rhc=rhc, **shared))
 
 
 def compose_config(overrides: list[str] | tuple[str, ...] = ()):

@@ -39,8 +39,8 @@ def test_the_experiment_flies_figs_14_15_under_the_airframe_law():
     cfg = compose_config(["experiment=airframe_power"])
     scenario = compose_scenario(["experiment=airframe_power", "battery.capacity_mah=345.79"])
     s = scenario.settings
-    assert s.power_law == "airframe" and s.power_mode == "maneuver" and s.decision
-    assert s.range_bound_rad_s == 0.3142 and s.turn_rates == "range"
+    assert s.power_law == "airframe" and s.power_mode == "maneuver" and s.rhc.decision
+    assert s.range_bound_rad_s == 0.3142 and s.rhc.turn_rates == "range"
     assert cfg.sim.kind == "sixdof" and cfg.experiment_name == "airframe_power"
     text = (REPO / "conf" / "experiment" / "airframe_power.yaml").read_text()
     assert "battery.capacity_mah: 345.79,2200" in text and "constraint: time,energy" in text

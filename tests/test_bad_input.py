@@ -16,7 +16,7 @@ from conftest import compose_scenario, run_cli
 from pyproj import Geod
 
 import uavcover.cli as cli
-from uavcover.params import Battery, ParameterError, PlannerSettings, Scenario
+from uavcover.params import Battery, ParameterError, PlannerSettings, RhcSettings, Scenario
 from uavcover.planner import build_region, run_mission
 from uavcover.regions import boundary_tolerance_m, load_area
 
@@ -60,7 +60,7 @@ def test_the_least_budget_that_flies_one_step_flies():
 
 def test_tau_over_the_budget_names_tau_and_a_pattern_names_guidance():
     with pytest.raises(ParameterError, match=r"^tau=500: .*<= 420.0"):
-        Scenario(settings=PlannerSettings(tau_s=500.0, dt_s=0.1))
+        Scenario(settings=PlannerSettings(rhc=RhcSettings(tau_s=500.0), dt_s=0.1))
     with pytest.raises(
         ParameterError, match=r"^battery.capacity_mah=0.01: .*planner.guidance_s=0.5 s"
     ):
@@ -71,7 +71,9 @@ def test_tau_over_the_budget_names_tau_and_a_pattern_names_guidance():
 
 def test_long_tau_stays_fast():
     """tau = 100 s took 224 s for its 3 steps (every prefix of a 1000-sample step buffered)."""
-    s = Scenario(settings=PlannerSettings(tau_s=100.0), battery=Battery(capacity_mah=1100.0))
+    s = Scenario(
+        settings=PlannerSettings(rhc=RhcSettings(tau_s=100.0)), battery=Battery(capacity_mah=1100.0)
+    )
     t0 = time.perf_counter()
     result = run_mission(s)  # 210 s of endurance: two steps or so (was about 150 s)
     assert time.perf_counter() - t0 < 15.0

@@ -108,10 +108,10 @@ def test_overrides_reach_the_scenario():
             "exit_reserve=dubins",
         ]
     )
-    assert s.settings.tau_s == 4 and s.settings.dt_s == 0.05
+    assert s.settings.rhc.tau_s == 4 and s.settings.dt_s == 0.05
     assert s.vehicle.speed_m_s == 15 and s.sensor.radius_m == 40
     assert s.battery.capacity_mah == 3000 and s.entry.x_m == 20
-    assert s.settings.exit_reserve == "dubins"
+    assert s.settings.rhc.exit_reserve == "dubins"
 
 
 BAD = [

@@ -12,7 +12,7 @@ from uavcover.cli import run_mission_from_config
 from uavcover.coverage import sweep
 from uavcover.export import read_plan_waypoints
 from uavcover.params import ParameterError
-from uavcover.patterns import boustrophedon_legs
+from uavcover.planners.boustrophedon import boustrophedon_legs
 from uavcover.regions import EXAMPLES_DIR, LocalFrame, load_area
 
 R = 50.0

@@ -26,7 +26,7 @@ def mid_mission(scenario: Scenario, steps: int = 12):
     cmap.add(np.concatenate(([10.0], tr["x_m"])), np.concatenate(([10.0], tr["y_m"])))
     state = Pose(float(tr["x_m"][-1]), float(tr["y_m"][-1]), float(tr["psi_rad"][-1]))
     planner = Planner(scenario, cmap)
-    reach = 1.2 * scenario.vehicle.speed_m_s * scenario.settings.tau_s + 50.0
+    reach = 1.2 * scenario.vehicle.speed_m_s * scenario.settings.rhc.tau_s + 50.0
     window = cmap.window(state.x_m, state.y_m, reach)
     args = (
         state,
@@ -88,9 +88,9 @@ def test_discrete_choice_is_the_best_of_the_set():
     scenario = scenario_with(turn_rates="discrete")
     planner, args = mid_mission(scenario)
     decision = planner.decide_in(*args)
-    costs = [planner.evaluate(w, *args)[0] for w in scenario.settings.discrete_set_rad_s]
+    costs = [planner.evaluate(w, *args)[0] for w in scenario.settings.rhc.discrete_set_rad_s]
     assert decision.cost == pytest.approx(min(costs))
-    assert decision.omega_rad_s in scenario.settings.discrete_set_rad_s
+    assert decision.omega_rad_s in scenario.settings.rhc.discrete_set_rad_s
 
 
 @pytest.mark.parametrize("steps", [5, 12, 30])
@@ -98,7 +98,7 @@ def test_fminbnd_choice_is_a_local_minimum_within_tolerance(steps):
     scenario = scenario_with()
     planner, args = mid_mission(scenario, steps)
     d = planner.decide_in(*args)
-    delta = 3 * scenario.settings.xatol_rad_s
+    delta = 3 * scenario.settings.rhc.xatol_rad_s
     for w in (d.omega_rad_s - delta, d.omega_rad_s + delta):
         if abs(w) <= planner.bound:
             assert d.cost <= planner.evaluate(w, *args)[0] + 1e-9

@@ -9,7 +9,7 @@ import pytest
 import shapely
 
 from uavcover.cli import NORMAL_ENDS
-from uavcover.params import Battery, PlannerSettings, Pose, Scenario
+from uavcover.params import Battery, PlannerSettings, Pose, RhcSettings, Scenario
 from uavcover.planner import run_mission
 
 
@@ -37,7 +37,9 @@ def random_mission(seed: int) -> Scenario:
     heading = math.atan2(c.y - entry.y, c.x - entry.x)
     tau = float(rng.choice([2.0, 3.0, 4.0, 6.0]))
     return Scenario(
-        settings=PlannerSettings(tau_s=tau, turn_rates=str(rng.choice(["range", "discrete"]))),
+        settings=PlannerSettings(
+            rhc=RhcSettings(tau_s=tau, turn_rates=str(rng.choice(["range", "discrete"])))
+        ),
         battery=Battery(capacity_mah=float(rng.uniform(400.0, 800.0))),  # 76-153 s
         region_wkt=region.wkt,
         region_name=f"seed{seed}",

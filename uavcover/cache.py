@@ -54,10 +54,11 @@ def run_key(scenario: Scenario, sim: dict) -> str:
     """Cache key of a run: the scenario, the simulator settings and the code version."""
     s = dataclasses.asdict(scenario)
     st = s["settings"]
-    if st["turn_rates"] == "discrete":
-        st["range_bound_rad_s"] = st["optimizer"] = st["xatol_rad_s"] = st["grid_points"] = None
+    rhc = st["rhc"]
+    if rhc["turn_rates"] == "discrete":
+        st["range_bound_rad_s"] = rhc["optimizer"] = rhc["xatol_rad_s"] = rhc["grid_points"] = None
     else:
-        st["discrete_set_rad_s"] = None
+        rhc["discrete_set_rad_s"] = None
     if st["constraint"] == "energy":
         st["duration_s"] = None
     sim = dict(sim)

@@ -54,11 +54,10 @@ def make_executor(scenario, sim: dict):
     if sim["kind"] == "sixdof":
         from .flyable import build_aircraft
 
-        st = scenario.settings
         return build_aircraft(
             scenario.vehicle,
             altitude_m=float(sim["altitude_m"]),
-            tau_s=st.tau_s if st.planner == "rhc" else st.guidance_s,
+            tau_s=scenario.step_s,  # the planner's step (tau, or a survey's guidance_s)
             dt_int_s=float(sim["dt_int_s"]),
         )
     return None
@@ -67,7 +66,8 @@ def make_executor(scenario, sim: dict):
 def fly(scenario, sim: dict, progress=None) -> MissionResult:
     """Fly a validated scenario on the ``sim`` group's executor, labelled for the outputs
     (``progress``: ``run_mission``'s per-step hook, e.g. ``progress.mission_progress``)."""
-    from .planner import build_region, run_mission
+    from .airspace import build_region
+    from .mission import run_mission
 
     build_region(scenario)  # fail on a bad region before any flying
     result = run_mission(scenario, make_executor(scenario, sim), progress=progress)
@@ -214,7 +214,7 @@ def _export(result: MissionResult, summary: dict, frame, export: dict, geo: Path
     import shapely
 
     from . import export as ex
-    from .planner import build_no_fly
+    from .airspace import build_no_fly
 
     sc = result.scenario
     lonlat = ex.frame_for(sc.origin_lonlat, export["home_lat_deg"], export["home_lon_deg"])
@@ -241,14 +241,11 @@ def sc_name(result: MissionResult) -> str:
 
 
 def _plot(result: MissionResult, summary: dict, frame, path: Path) -> None:
-    from .planner import build_no_fly
+    from .airspace import build_no_fly
+    from .planners import registry
     from .plots import plot_mission
 
-    how = (
-        f"rhc, tau = {summary['tau_s']:g} s, {summary['turn_rates']}, {summary['cost']}"
-        if summary["planner"] == "rhc"
-        else summary["planner"]
-    )
+    how = registry.get(summary["planner"]).label(summary)
     title = (
         f"{sc_name(result)}: {how}, {summary['constraint']} constraint, {summary['power']} "
         f"power, {summary['sim']}\ncoverage {summary['coverage_pct']:.1f} %, exit distance "
@@ -284,7 +281,7 @@ def _sweep_job(cfg: DictConfig, out_dir: Path) -> dict:
     never raise. The run is flown into a temporary cache entry under the key's lock, so a
     concurrent sweep needing the same run waits for it and a killed worker leaves nothing
     half-written; ``out_dir`` (Hydra's job folder) gets a copy."""
-    from .planner import build_region
+    from .airspace import build_region
     from .sweep import RunCache, SweepState, failed_row, job_columns, run_key, summary_row
 
     hc = HydraConfig.get()

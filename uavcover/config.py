@@ -22,13 +22,22 @@ from .params import (
     ParameterError,
     PlannerSettings,
     Pose,
+    RhcSettings,
     Scenario,
     Sensor,
     Vehicle,
+    finite,
+    optional_finite,
 )
+from .planners import registry
+from .planners.survey import SurveySettings
 from .regions import Area, check_entry_exit, load_area, region_label
 
 _P = PlannerSettings
+_R = RhcSettings
+_S = SurveySettings
+_finite = finite
+_optional = optional_finite
 
 
 @dataclass
@@ -96,8 +105,8 @@ class TurnRatesConf:
 @dataclass
 class CostConf:
     decision: bool = MISSING
-    min_new_area_m2: float = _P.min_new_area_m2
-    flat_cost: float = _P.flat_cost
+    min_new_area_m2: float = _R.min_new_area_m2
+    flat_cost: float = _R.flat_cost
 
 
 @dataclass
@@ -114,10 +123,14 @@ class PowerConf:
 
 @dataclass
 class PlannerConf:
+    """The ``planner`` group: ``kind`` names the planner (``planners.registry``), the other
+    keys are its own settings (the survey patterns' ``SurveySettings``; rhc has none here,
+    its keys are the top-level ones)."""
+
     kind: str = MISSING
-    sweep_angle_deg: Optional[float] = None
-    guidance_s: float = _P.guidance_s
-    energy_margin: float = _P.energy_margin
+    sweep_angle_deg: Optional[float] = _S.sweep_angle_deg
+    guidance_s: float = _S.guidance_s
+    energy_margin: float = _S.energy_margin
 
 
 @dataclass
@@ -142,12 +155,13 @@ class UavcoverConf:
     results_dir: str = "results"  # sweeps: per-experiment CSVs and the run cache
     plot: bool = True  # write mission.png
     export_trajectory_tau_s: Optional[float] = None  # copy this run to results/
-    tau: float = _P.tau_s
+    export_paths: bool = False  # sweeps: every run's flown path to results/<experiment>_paths.json
+    tau: float = _R.tau_s
     dt_s: float = _P.dt_s
-    optimizer: str = _P.optimizer
-    exit_reserve: str = _P.exit_reserve  # straight (the paper's) or dubins
-    optimizer_xatol_rad_s: float = _P.xatol_rad_s
-    optimizer_grid_points: int = _P.grid_points
+    optimizer: str = _R.optimizer
+    exit_reserve: str = _R.exit_reserve  # straight (the paper's) or dubins
+    optimizer_xatol_rad_s: float = _R.xatol_rad_s
+    optimizer_grid_points: int = _R.grid_points
     region: str = "paper_square"  # a name (paper_square, l_shape, ...), a .geojson path, or WKT [m]
     no_fly: str = ""  # WKT [m] of no-fly zones for a WKT region (GeoJSON files carry their own)
     vehicle: VehicleConf = field(default_factory=VehicleConf)
@@ -168,16 +182,6 @@ def register_configs() -> None:
     ConfigStore.instance().store(name="schema", node=UavcoverConf)
 
 
-def _finite(value: float, name: str) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name}={value!r}: must be a number") from None
-    if not math.isfinite(value):
-        raise ParameterError(f"{name}={value!r}: must be a finite number")
-    return value
-
-
 def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     """The validated ``Scenario`` for a composed config; ``ParameterError`` on bad input."""
     c = OmegaConf.to_container(
@@ -188,11 +192,9 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     battery = Battery(**{k: _finite(v, f"battery.{k}") for k, v in c["battery"].items()})
     tr, cost, con, pw = c["turn_rates"], c["cost"], c["constraint"], c["power"]
     bound = tr.get("bound_rad_s")
-    settings = PlannerSettings(
+    rhc = RhcSettings(
         tau_s=_finite(c["tau"], "tau"),
-        dt_s=_finite(c["dt_s"], "dt_s"),
         turn_rates=tr["kind"],
-        range_bound_rad_s=None if bound is None else _finite(bound, "turn_rates.bound_rad_s"),
         discrete_set_rad_s=tuple(_finite(w, "turn_rates.set_rad_s") for w in tr["set_rad_s"]),
         optimizer=c["optimizer"],
         exit_reserve=c["exit_reserve"],
@@ -201,14 +203,19 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         decision=bool(cost["decision"]),
         min_new_area_m2=_finite(cost["min_new_area_m2"], "cost.min_new_area_m2"),
         flat_cost=_finite(cost["flat_cost"], "cost.flat_cost"),
+    )
+    kind = c["planner"]["kind"]
+    node = {k: v for k, v in c["planner"].items() if k != "kind"}
+    settings = PlannerSettings(
+        dt_s=_finite(c["dt_s"], "dt_s"),
+        range_bound_rad_s=None if bound is None else _finite(bound, "turn_rates.bound_rad_s"),
         constraint=con["kind"],
         duration_s=_finite(con["duration_s"], "constraint.duration_s"),
         power_mode=pw["mode"],
         power_law=pw["law"],
-        planner=c["planner"]["kind"],
-        sweep_angle_deg=_optional(c["planner"]["sweep_angle_deg"], "planner.sweep_angle_deg"),
-        guidance_s=_finite(c["planner"]["guidance_s"], "planner.guidance_s"),
-        energy_margin=_finite(c["planner"]["energy_margin"], "planner.energy_margin"),
+        rhc=rhc,
+        planner=kind,
+        options=registry.settings_from_conf(kind, node),
     )
     area = load_area(str(c["region"]), str(c.get("no_fly") or ""))
     m = c["mission"]
@@ -239,10 +246,6 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         capture_radius_m=_finite(m["capture_radius_m"], "mission.capture_radius_m"),
         max_steps=max_steps,
     )
-
-
-def _optional(value, name: str) -> float | None:
-    return None if value is None else _finite(value, name)
 
 
 DEFAULT_ENTRY = (

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any, ClassVar, Protocol
 
 G_M_S2 = 9.80665
 """Standard gravity [m/s^2]."""
@@ -186,15 +187,15 @@ def paper_square_wkt() -> str:
 
 
 @dataclass(frozen=True)
-class PlannerSettings:
-    """The formulation: which turn rates, cost, constraint and power law (Sections 3, 5.3).
+class RhcSettings:
+    """The paper's receding horizon (``planner=rhc``, Section 3): its step, candidate turn
+    rates, optimiser, cost and exit reserve. Every run carries (and its summary reports)
+    them, as the formulation's top-level keys; only ``rhc`` flies by them.
 
     Attributes
     ----------
-    tau_s : turn duration, the receding-horizon step [s].
-    dt_s : integration step of eqs. (5h)-(5i) and of the recorded trajectory [s].
+    tau_s : turn duration, the receding-horizon step [s] (``tau``).
     turn_rates : "range" (continuous) or "discrete".
-    range_bound_rad_s : bound of the continuous range [rad/s]; None means eq. (3).
     discrete_set_rad_s : the discrete set [rad/s].
     optimizer : "fminbnd" (bounded Brent, the paper's) or "global" (grid then refine).
     xatol_rad_s : the bounded minimiser's tolerance on w (Matlab's default TolX) [rad/s].
@@ -202,24 +203,14 @@ class PlannerSettings:
     decision : use eq. (8)'s second case (distance to the centroid of the uncovered area).
     min_new_area_m2 : a candidate covers new area when it covers more than this [m^2].
     flat_cost : A for a candidate that covers nothing when ``decision`` is off [-].
-    constraint : "energy" (eqs. 10, 12) or "time" (eqs. 9, 11).
-    duration_s : T_f of the time constraint [s].
-    power_mode : "maneuver" (power at the step's load factor) or "constant" (level power).
-    power_law : "simplified" (eq. 14, second line), "polar" (eq. 14, first line, scaled to
-        the level power) or "airframe" (the airframe's drag polar, through the propeller).
     exit_reserve : the path t_exit / t_safe assume: "straight" (the paper's direct path) or
         "dubins" (turn, then straight, at the rate bound: the heading-aware reserve).
-    planner : "rhc" (the paper's), "boustrophedon" or "spiral" (survey patterns).
-    sweep_angle_deg : lane direction of the boustrophedon, from the x axis [deg]; None
-        picks the one with the fewest lanes.
-    guidance_s : how often a pattern planner updates its turn-rate command [s].
-    energy_margin : fraction of the battery a pattern keeps in reserve for tracking [-].
     """
 
+    STEP_KEY: ClassVar[str] = "tau"
+
     tau_s: float = 6.0
-    dt_s: float = 0.1
     turn_rates: str = "range"
-    range_bound_rad_s: float | None = None
     discrete_set_rad_s: tuple[float, ...] = PAPER_DISCRETE_SET_RAD_S
     optimizer: str = "fminbnd"
     xatol_rad_s: float = 1e-4
@@ -227,37 +218,81 @@ class PlannerSettings:
     decision: bool = True
     min_new_area_m2: float = 1.0
     flat_cost: float = 1.0e3
+    exit_reserve: str = "straight"
+
+    def __post_init__(self) -> None:
+        _require(self.tau_s > 0, "tau", "> 0 [s]", self.tau_s)
+        _choice(self.turn_rates, "turn_rates", ("range", "discrete"))
+        _choice(self.optimizer, "optimizer", ("fminbnd", "global"))
+        _choice(self.exit_reserve, "exit_reserve", ("straight", "dubins"))
+        _require(self.xatol_rad_s > 0, "optimizer_xatol_rad_s", "> 0 [rad/s]", self.xatol_rad_s)
+        _require(self.grid_points >= 3, "optimizer_grid_points", ">= 3", self.grid_points)
+        _require(
+            self.min_new_area_m2 > 0, "cost.min_new_area_m2", "> 0 [m^2]", self.min_new_area_m2
+        )
+        _require(self.flat_cost > 0, "cost.flat_cost", "> 0", self.flat_cost)
+
+    @property
+    def step_s(self) -> float:
+        """The planner's step: tau [s]."""
+        return self.tau_s
+
+
+class StepSettings(Protocol):
+    """What a planner's own settings tell the mission: how long one planning step is, and
+    the key that sets it (for the messages). Its fields are the planner's config keys."""
+
+    STEP_KEY: ClassVar[str]
+
+    @property
+    def step_s(self) -> float: ...
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """The formulation every planner shares (Sections 3, 5.3), the paper's receding-horizon
+    settings, and the chosen planner's own.
+
+    Attributes
+    ----------
+    dt_s : integration step of eqs. (5h)-(5i) and of the recorded trajectory [s].
+    range_bound_rad_s : bound on the turn rate [rad/s] (``turn_rates.bound_rad_s``): the
+        continuous range of rhc, the tightest turn of a survey; None means eq. (3).
+    constraint : "energy" (eqs. 10, 12) or "time" (eqs. 9, 11).
+    duration_s : T_f of the time constraint [s].
+    power_mode : "maneuver" (power at the step's load factor) or "constant" (level power).
+    power_law : "simplified" (eq. 14, second line), "polar" (eq. 14, first line, scaled to
+        the level power) or "airframe" (the airframe's drag polar, through the propeller).
+    rhc : the paper's receding-horizon settings (``RhcSettings``), on every run.
+    planner : the step planner (``planner=``), a name of ``planners.registry``.
+    options : the chosen planner's own settings (its ``planner.*`` keys, e.g.
+        ``planners.survey.SurveySettings``), or None for a planner that has none (``rhc``),
+        which then steps every tau.
+    """
+
+    dt_s: float = 0.1
+    range_bound_rad_s: float | None = None
     constraint: str = "energy"
     duration_s: float = 420.0
     power_mode: str = "maneuver"
     power_law: str = "simplified"
-    exit_reserve: str = "straight"
+    rhc: RhcSettings = field(default_factory=RhcSettings)
     planner: str = "rhc"
-    sweep_angle_deg: float | None = None
-    guidance_s: float = 0.5
-    energy_margin: float = 0.03
+    options: Any = None
 
     def __post_init__(self) -> None:
-        _require(self.tau_s > 0, "tau", "> 0 [s]", self.tau_s)
-        _require(0 < self.dt_s <= self.tau_s, "dt_s", f"in (0, tau={self.tau_s:g}] [s]", self.dt_s)
-        steps = self.tau_s / self.dt_s
+        tau = self.rhc.tau_s
+        _require(0 < self.dt_s <= tau, "dt_s", f"in (0, tau={tau:g}] [s]", self.dt_s)
+        steps = tau / self.dt_s
         _require(
             abs(steps - round(steps)) < 1e-6,
             "dt_s",
-            f"a divisor of tau={self.tau_s:g} s (n dt = tau)",
+            f"a divisor of tau={tau:g} s (n dt = tau)",
             self.dt_s,
         )
-        _choice(self.turn_rates, "turn_rates", ("range", "discrete"))
-        _choice(self.optimizer, "optimizer", ("fminbnd", "global"))
         _choice(self.constraint, "constraint", ("energy", "time"))
         _choice(self.power_mode, "power", ("maneuver", "constant"))
         _choice(self.power_law, "power.law", ("simplified", "polar", "airframe"))
-        _choice(self.planner, "planner", ("rhc", "boustrophedon", "spiral"))
-        _choice(self.exit_reserve, "exit_reserve", ("straight", "dubins"))
-        _require(self.guidance_s > 0, "planner.guidance_s", "> 0 [s]", self.guidance_s)
-        _require(
-            0 <= self.energy_margin < 1, "planner.energy_margin", "in [0, 1)", self.energy_margin
-        )
         if self.range_bound_rad_s is not None:
             _require(
                 self.range_bound_rad_s > 0,
@@ -265,18 +300,33 @@ class PlannerSettings:
                 "> 0 [rad/s] or null (eq. 3)",
                 self.range_bound_rad_s,
             )
-        _require(self.xatol_rad_s > 0, "optimizer_xatol_rad_s", "> 0 [rad/s]", self.xatol_rad_s)
-        _require(self.grid_points >= 3, "optimizer_grid_points", ">= 3", self.grid_points)
-        _require(
-            self.min_new_area_m2 > 0, "cost.min_new_area_m2", "> 0 [m^2]", self.min_new_area_m2
-        )
-        _require(self.flat_cost > 0, "cost.flat_cost", "> 0", self.flat_cost)
         _require(self.duration_s > 0, "constraint.duration_s", "> 0 [s]", self.duration_s)
+
+    @property
+    def step(self) -> StepSettings:
+        """The settings that set the planner's step: its own, else rhc's (tau)."""
+        return self.rhc if self.options is None else self.options
 
     @property
     def steps_per_tau(self) -> int:
         """n = tau / dt, eqs. (5f)-(5g)."""
-        return int(round(self.tau_s / self.dt_s))
+        return int(round(self.rhc.tau_s / self.dt_s))
+
+
+def finite(value: float, name: str) -> float:
+    """``value`` as a finite float, else ``ParameterError`` naming ``name``."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name}={value!r}: must be a number") from None
+    if not math.isfinite(value):
+        raise ParameterError(f"{name}={value!r}: must be a finite number")
+    return value
+
+
+def optional_finite(value, name: str) -> float | None:
+    """None, or ``value`` as a finite float (``finite``)."""
+    return None if value is None else finite(value, name)
 
 
 def _choice(value: str, name: str, allowed: tuple[str, ...]) -> None:
@@ -315,19 +365,20 @@ class Scenario:
         self._check_budget()
         omax = self.vehicle.omega_max_rad_s
         s = self.settings
-        if s.turn_rates == "discrete":
+        r = s.rhc
+        if r.turn_rates == "discrete":
             _require(
-                len(s.discrete_set_rad_s) > 0,
+                len(r.discrete_set_rad_s) > 0,
                 "turn_rates.set_rad_s",
                 "a non-empty list of turn rates [rad/s]",
-                list(s.discrete_set_rad_s),
+                list(r.discrete_set_rad_s),
             )
-            worst = max(abs(w) for w in s.discrete_set_rad_s)
+            worst = max(abs(w) for w in r.discrete_set_rad_s)
             _require(
                 worst <= omax + 1e-12,
                 "turn_rates.set_rad_s",
                 f"within +-w_max = +-{omax:.4f} rad/s (eq. 3)",
-                list(s.discrete_set_rad_s),
+                list(r.discrete_set_rad_s),
             )
         if s.range_bound_rad_s is not None:
             _require(
@@ -339,9 +390,9 @@ class Scenario:
 
     @property
     def step_s(self) -> float:
-        """One planning step [s]: tau for ``rhc``, ``planner.guidance_s`` for a pattern."""
-        s = self.settings
-        return s.tau_s if s.planner == "rhc" else s.guidance_s
+        """One planning step [s]: the planner's own (tau for ``rhc``, ``planner.guidance_s``
+        for a survey pattern)."""
+        return self.settings.step.step_s
 
     @property
     def level_power_w(self) -> float:
@@ -380,10 +431,10 @@ class Scenario:
         never be flown whole. The key blamed is the budget's when it cannot pay even for a
         step of the default length, else the step's (``tau`` or ``planner.guidance_s``)."""
         s = self.settings
-        step = self.step_s
-        rhc = s.planner == "rhc"
-        step_key = "tau" if rhc else "planner.guidance_s"
-        default_step = PlannerSettings.tau_s if rhc else PlannerSettings.guidance_s
+        own = s.step
+        step = own.step_s
+        step_key = own.STEP_KEY
+        default_step = type(own)().step_s  # the step of the planner's default settings
         if s.constraint == "time" and s.duration_s < step - 1e-9:
             if s.duration_s < min(step, default_step) - 1e-9:
                 raise ParameterError(
@@ -423,5 +474,5 @@ class Scenario:
     @property
     def candidate_rates_rad_s(self) -> tuple[float, ...] | None:
         """The discrete set, or None for the continuous range."""
-        s = self.settings
-        return tuple(s.discrete_set_rad_s) if s.turn_rates == "discrete" else None
+        r = self.settings.rhc
+        return tuple(r.discrete_set_rad_s) if r.turn_rates == "discrete" else None

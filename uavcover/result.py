@@ -98,6 +98,7 @@ class MissionResult:
     def summary(self) -> dict:
         """Mission figures for summary.json (docs/schema.md lists every key)."""
         sc, st = self.scenario, self.scenario.settings
+        rhc = st.rhc
         tr = self.trajectory
         x = np.concatenate(([sc.entry.x_m], tr["x_m"]))
         y = np.concatenate(([sc.entry.y_m], tr["y_m"]))
@@ -129,23 +130,23 @@ class MissionResult:
             "energy_budget_j": budget,
             "steps": len(self.steps),
             "candidate_evaluations": int(sum(s.evaluations for s in self.steps)),
-            "tau_s": st.tau_s,
+            "tau_s": rhc.tau_s,
             "duration_budget_s": st.duration_s if st.constraint == "time" else None,
             "dt_s": st.dt_s,
             "speed_m_s": sc.vehicle.speed_m_s,
             "omega_max_rad_s": sc.vehicle.omega_max_rad_s,
             "omega_bound_rad_s": (
                 sc.omega_bound_rad_s
-                if st.turn_rates == "range"
-                else max(abs(w) for w in st.discrete_set_rad_s)
+                if rhc.turn_rates == "range"
+                else max(abs(w) for w in rhc.discrete_set_rad_s)
             ),
-            "turn_rates": st.turn_rates,
-            "cost": "decision" if st.decision else "no_decision",
+            "turn_rates": rhc.turn_rates,
+            "cost": "decision" if rhc.decision else "no_decision",
             "constraint": st.constraint,
             "power": st.power_mode,
             "power_law": st.power_law,
-            "optimizer": st.optimizer,
-            "exit_reserve": st.exit_reserve,
+            "optimizer": rhc.optimizer,
+            "exit_reserve": rhc.exit_reserve,
             "no_fly_violation_m": self.no_fly_violation_m,
             "planner": st.planner,
             "wall_time_s": self.wall_time_s,

@@ -1,32 +1,70 @@
-"""Survey patterns pilots fly today, energy-aware, as step planners: boustrophedon and spiral.
+"""The survey machinery the pattern planners share: their settings, the reference path,
+the budget, and the builder that joins legs into a path under the budget.
 
 Each pattern is built once as a reference path from the entry pose: a sequence of legs
-(lanes or rings) joined by Dubins paths at the turn radius, and closed by a Dubins leg to
-the exit. Legs are added while the whole path, the exit leg included, fits the budget
-under the project's power model (energy constraint) or the time limit (time constraint),
-keeping ``energy_margin`` in reserve for tracking; the last leg is shortened to fit. The
-vehicle then follows the path with L1 guidance (Park, Deyst & How 2004) on whichever
-executor the run uses, and is scored by the same coverage and energy code as the paper's
-planner. No-fly zones are kept out of the lanes and rings (by the turn radius) and out of
-every connection; a connection that cannot avoid one is not taken.
+(lanes or rings, from the pattern's own module) joined by Dubins paths at the turn radius,
+and closed by a Dubins leg to the exit. Legs are added while the whole path, the exit leg
+included, fits the budget under the project's power model (energy constraint) or the time
+limit (time constraint), keeping ``energy_margin`` in reserve for tracking; the last leg is
+shortened to fit. No-fly zones are kept out of the lanes and rings (by the turn radius) and
+out of every connection; a connection that cannot avoid one is not taken. The vehicle then
+follows the path with :mod:`.follower`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import shapely
-from shapely import affinity
 from shapely.geometry.base import BaseGeometry
 
-from . import dubins
-from .coverage import CoverageMap
-from .energy import PowerModel
-from .kinematics import TurnModel, load_factor
-from .objective import Outcome
-from .params import Pose, Scenario
+from .. import dubins
+from ..energy import PowerModel
+from ..kinematics import load_factor
+from ..params import ParameterError, Scenario, finite, optional_finite
+
+
+@dataclass(frozen=True)
+class SurveySettings:
+    """A survey pattern's own settings (the ``planner.*`` keys of boustrophedon and spiral).
+
+    Attributes
+    ----------
+    sweep_angle_deg : lane direction of the boustrophedon, from the x axis [deg]; None
+        picks the one with the fewest lanes (spiral ignores it).
+    guidance_s : how often the follower updates its turn-rate command: the step [s].
+    energy_margin : fraction of the battery a pattern keeps in reserve for tracking [-].
+    """
+
+    STEP_KEY: ClassVar[str] = "planner.guidance_s"
+
+    sweep_angle_deg: float | None = None
+    guidance_s: float = 0.5
+    energy_margin: float = 0.03
+
+    def __post_init__(self) -> None:
+        if not self.guidance_s > 0:
+            raise ParameterError(f"planner.guidance_s={self.guidance_s!r}: must be > 0 [s]")
+        if not 0 <= self.energy_margin < 1:
+            raise ParameterError(f"planner.energy_margin={self.energy_margin!r}: must be in [0, 1)")
+
+    @property
+    def step_s(self) -> float:
+        """The follower's step: ``guidance_s`` [s]."""
+        return self.guidance_s
+
+    @classmethod
+    def from_conf(cls, node: dict) -> SurveySettings:
+        """From the ``planner`` group's keys, checked."""
+        return cls(
+            sweep_angle_deg=optional_finite(node["sweep_angle_deg"], "planner.sweep_angle_deg"),
+            guidance_s=finite(node["guidance_s"], "planner.guidance_s"),
+            energy_margin=finite(node["energy_margin"], "planner.energy_margin"),
+        )
+
 
 SAMPLE_M = 1.0
 """Spacing of the reference path's samples [m]."""
@@ -65,7 +103,7 @@ def _headings(x, y):
 class Budget:
     """What a stretch of path costs against the mission's budget (energy [J] or time [s])."""
 
-    def __init__(self, scenario: Scenario) -> None:
+    def __init__(self, scenario: Scenario, energy_margin: float) -> None:
         s = scenario.settings
         self.speed = scenario.vehicle.speed_m_s
         self.bound = scenario.omega_bound_rad_s
@@ -74,7 +112,7 @@ class Budget:
         total = scenario.battery.usable_energy_j if self.energy else s.duration_s
         if not self.energy:  # the battery also bounds a time-constrained pattern
             total = min(total, scenario.battery.usable_energy_j / self.power.power_w(1.0))
-        self.limit = total * (1.0 - s.energy_margin)
+        self.limit = total * (1.0 - energy_margin)
 
     def cost(self, x, y, omega) -> float:
         ds = np.hypot(np.diff(x), np.diff(y))
@@ -89,7 +127,13 @@ class Budget:
 class PatternBuilder:
     """Builds the reference path of a pattern from a list of candidate legs."""
 
-    def __init__(self, scenario: Scenario, region: BaseGeometry, no_fly: BaseGeometry) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        region: BaseGeometry,
+        no_fly: BaseGeometry,
+        energy_margin: float = 0.03,
+    ) -> None:
         self.scenario = scenario
         self.speed = scenario.vehicle.speed_m_s
         self.radius_m = self.speed / scenario.omega_bound_rad_s  # tightest allowed turn
@@ -102,7 +146,7 @@ class PatternBuilder:
             shapely.prepare(self.keep_out)
             grown = no_fly.buffer(0.6 * self.radius_m, join_style="mitre").simplify(1.0)
             self.corners = shapely.get_coordinates(grown.boundary)
-        self.budget = Budget(scenario)
+        self.budget = Budget(scenario, energy_margin)
         ex, ey = scenario.exit_xy
         self.exit = (ex, ey)
 
@@ -292,179 +336,8 @@ def allowed_area(region: BaseGeometry, no_fly: BaseGeometry, clearance_m: float)
     return region.difference(no_fly.buffer(clearance_m))
 
 
-def sweep_angle(area: BaseGeometry) -> float:
-    """Lane direction [rad] with the fewest lanes (the smallest width across the lanes)."""
-    best, best_h = 0.0, math.inf
-    for deg in range(0, 180):
-        minx, miny, maxx, maxy = affinity.rotate(area, -deg, origin=(0, 0)).bounds
-        h = maxy - miny
-        if h < best_h - 1e-9:
-            best, best_h = math.radians(deg), h
-    return best
-
-
-def boustrophedon_legs(area: BaseGeometry, radius_m: float, angle_rad: float, start_xy=None):
-    """Lanes spaced by the footprint width 2 r, the outer ones r inside the area, each lane
-    stopping r short of the boundary (the camera still sees up to it). Each leg carries its
-    lane's index, counted from the side nearest ``start_xy``."""
-    deg = math.degrees(angle_rad)
-    rot = affinity.rotate(area, -deg, origin=(0, 0))
-    minx, miny, maxx, maxy = rot.bounds
-    height = maxy - miny
-    n = max(1, math.ceil((height - 2 * radius_m) / (2 * radius_m) + 1 - 1e-9))
-    ys = [miny + radius_m + 2 * radius_m * i for i in range(n)]
-    ys = [min(y, maxy - radius_m) for y in ys] if height > 2 * radius_m else [0.5 * (miny + maxy)]
-    if start_xy is not None:
-        sy = affinity.rotate(shapely.Point(start_xy), -deg, origin=(0, 0)).y
-        if abs(sy - ys[-1]) < abs(sy - ys[0]):
-            ys = ys[::-1]
-    legs = []
-    for lane, y in enumerate(ys):
-        line = shapely.LineString([(minx - 1, y), (maxx + 1, y)])
-        cut = rot.intersection(line)
-        pieces = [g for g in getattr(cut, "geoms", [cut]) if g.geom_type == "LineString"]
-        for piece in sorted(pieces, key=lambda g: g.bounds[0]):
-            x0, x1 = piece.bounds[0] + radius_m, piece.bounds[2] - radius_m
-            if x1 - x0 < 1.0:
-                x0 = x1 = 0.5 * (piece.bounds[0] + piece.bounds[2])
-                x1 = x0 + 1.0
-            xs = np.linspace(x0, x1, max(2, int(math.ceil((x1 - x0) / SAMPLE_M)) + 1))
-            seg = shapely.LineString(np.column_stack([xs, np.full_like(xs, y)]))
-            back = np.asarray(affinity.rotate(seg, deg, origin=(0, 0)).coords)
-            legs.append((back[:, 0], back[:, 1], lane))
-    return legs
-
-
-def spiral_legs(area: BaseGeometry, radius_m: float, turn_radius_m: float):
-    """Inward rings: the area's boundary shrunk by r, 3 r, 5 r, ..., corners rounded to the
-    turn radius; each ring is one leg, flown once round."""
-    legs = []
-    k = 0
-    while True:
-        d = radius_m + 2 * radius_m * k
-        ring_area = area.buffer(-(d + turn_radius_m)).buffer(turn_radius_m)
-        if ring_area.is_empty or ring_area.area < 1.0:
-            break
-        polys = getattr(ring_area, "geoms", [ring_area])
-        for poly in polys:
-            for ring in [poly.exterior, *poly.interiors]:
-                line = shapely.LineString(ring.coords)
-                n = max(8, int(math.ceil(line.length / SAMPLE_M)))
-                pts = shapely.line_interpolate_point(line, np.linspace(0, line.length, n))
-                xy = shapely.get_coordinates(pts)
-                if shapely.LinearRing(xy).is_ccw is False:
-                    xy = xy[::-1]
-                legs.append((xy[:, 0], xy[:, 1], k))
-        k += 1
-    return legs
-
-
 def _rotate_ring_to(leg, x, y):
     """A closed ring started at its point nearest (x, y)."""
     lx, ly = leg[0], leg[1]
     i = int(np.argmin(np.hypot(lx - x, ly - y)))
     return np.concatenate((lx[i:], lx[1 : i + 1])), np.concatenate((ly[i:], ly[1 : i + 1]))
-
-
-class PatternPlanner:
-    """Follows a boustrophedon or spiral reference path with L1 guidance (``planner=``)."""
-
-    def __init__(
-        self, scenario: Scenario, coverage: CoverageMap, turn_model: TurnModel | None = None
-    ) -> None:
-        from .planner import build_no_fly
-
-        self.turn = turn_model if turn_model is not None else TurnModel(scenario.vehicle.speed_m_s)
-        s = scenario.settings
-        self.scenario = scenario
-        self.coverage = coverage
-        self.step_s = s.guidance_s
-        self.dt = s.dt_s
-        self.speed = scenario.vehicle.speed_m_s
-        self.bound = scenario.omega_bound_rad_s
-        no_fly = build_no_fly(scenario)
-        builder = PatternBuilder(scenario, coverage.region, no_fly)
-        area = allowed_area(coverage.region, no_fly, builder.radius_m)
-        r = scenario.sensor.radius_m
-        if s.planner == "boustrophedon":
-            angle = (
-                math.radians(s.sweep_angle_deg)
-                if s.sweep_angle_deg is not None
-                else sweep_angle(area)
-            )
-            self.sweep_angle_rad = angle
-            e = scenario.entry
-            legs = boustrophedon_legs(area, r, angle, (e.x_m, e.y_m))
-        else:
-            self.sweep_angle_rad = None
-            legs = spiral_legs(area, r, builder.radius_m)
-        self.builder = builder
-        self.path, self.unused = builder.assemble(legs)
-        self._flown: list[np.ndarray] = []  # reference paths already left behind
-        self.lookahead_m = 1.5 * builder.radius_m
-        self._s = self.path.s
-        self._i = 0
-
-    def reference_xy(self) -> np.ndarray:
-        """The whole survey path, extensions included [m]."""
-        return np.vstack([*self._flown, np.column_stack([self.path.x, self.path.y])])
-
-    def _extend(self, state: Pose, energy_j: float, time_s: float) -> bool:
-        """Near the end of the last leg, with budget to spare (the follower flies a little
-        shorter than planned), plan more of the unflown legs from here; True if it added any."""
-        if not self.unused:
-            return False
-        b = self.builder.budget
-        spent = (self.scenario.battery.usable_energy_j - energy_j) if b.energy else time_s
-        legs = []
-        ahead = int(self.lookahead_m / SAMPLE_M)
-        for lx, ly, key in self.unused:  # a leg the vehicle is on resumes just ahead of it
-            d = np.hypot(lx - state.x_m, ly - state.y_m)
-            i = int(np.argmin(d))
-            if d[i] < 10.0:
-                lx, ly = lx[i + ahead :], ly[i + ahead :]
-            if len(lx) >= 2:
-                legs.append((lx, ly, key))
-        path, unused = self.builder.assemble(legs, (state.x_m, state.y_m, state.psi_rad), spent)
-        if path.legs == 0:
-            self.unused = []
-            return False
-        self._flown.append(
-            np.column_stack([self.path.x[: self._i + 1], self.path.y[: self._i + 1]])
-        )
-        self.path, self.unused, self._s, self._i = path, unused, path.s, 0
-        return True
-
-    def decide(self, state: Pose, energy_j: float, time_s: float):
-        """The L1 guidance command towards a point ``lookahead_m`` ahead on the path."""
-        from .planner import Decision
-
-        to_exit_leg = self._s[max(self.path.exit_start - 1, 0)] - self._s[self._i]
-        if to_exit_leg <= 2 * self.lookahead_m:  # still on the last leg, heading along it
-            self._extend(state, energy_j, time_s)
-        p = self.path
-        window = int(4 * self.speed * self.step_s / SAMPLE_M) + 10
-        j = slice(self._i, min(len(p.x), self._i + window))
-        d = np.hypot(p.x[j] - state.x_m, p.y[j] - state.y_m)
-        self._i = self._i + int(np.argmin(d))
-        target_s = self._s[self._i] + self.lookahead_m
-        k = int(np.searchsorted(self._s, target_s))
-        if k >= len(p.x):
-            tx, ty = self.scenario.exit_xy
-        else:
-            tx, ty = p.x[k], p.y[k]
-        eta = math.atan2(ty - state.y_m, tx - state.x_m) - state.psi_rad
-        eta = math.atan2(math.sin(eta), math.cos(eta))
-        dist = max(math.hypot(tx - state.x_m, ty - state.y_m), 1e-6)
-        omega = float(
-            np.clip(2 * self.speed * math.sin(eta) / max(dist, 1.0), -self.bound, self.bound)
-        )
-        homing = self._i >= p.exit_start
-        steps = int(round(self.step_s / self.dt))
-        x, y, psi, _ = self.turn.propagate(
-            state.x_m, state.y_m, state.psi_rad, omega, self.dt, steps, state.omega_rad_s
-        )
-        ex, ey = self.scenario.exit_xy
-        d_exit = math.hypot(x[-1] - ex, y[-1] - ey)
-        outcome = Outcome(0.0, (float(x[-1]), float(y[-1])), energy_j, 0.0, d_exit, 0.0)
-        return Decision(omega, 0.0, 0.0 if homing else 1.0, 1, outcome, x, y, psi)

@@ -1,0 +1,208 @@
+"""The mission loop: plan a step, fly it on the executor, replan from where the vehicle is.
+
+The planner is any ``planners.StepPlanner`` (``planner=``, :mod:`uavcover.planners`); the
+executor flies its commands: the 3-DOF model here (``KinematicExecutor``, ``sim=kinematic``)
+or the 6-DOF aircraft (``sixdof``, ``sim=sixdof``). Coverage, energy and no-fly violation
+are scored here, by the same code for every planner.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Protocol
+
+import numpy as np
+import shapely
+
+from .airspace import Airspace, build_region
+from .coverage import QUAD_SEGS, CoverageMap, Window, sweep
+from .energy import PowerModel, drain
+from .kinematics import TurnModel, load_factor
+from .params import ParameterError, Pose, Scenario
+from .planners import StepPlanner, make_planner
+from .result import MissionResult, StepRecord
+
+
+class Executor(Protocol):
+    """Flies a commanded turn rate: the 3-DOF model here, the 6-DOF aircraft in ``sixdof``."""
+
+    def start(self, x_m: float, y_m: float, psi_rad: float) -> None: ...
+
+    def fly(self, omega_rad_s: float, tau_s: float, dt_s: float) -> dict[str, np.ndarray]:
+        """Samples at t = dt, ..., tau with at least t_s, x_m, y_m, psi_rad, load_factor."""
+        ...
+
+
+class KinematicExecutor:
+    """Flies the planner's own 3-DOF model exactly as the planner predicts it (``sim=kinematic``):
+    eqs. (5h)-(5i), with the turn model's roll-in if it has one (by default it has none)."""
+
+    def __init__(self, speed_m_s: float, turn_model: TurnModel | None = None) -> None:
+        self.speed_m_s = speed_m_s
+        self.turn_model = turn_model if turn_model is not None else TurnModel(speed_m_s)
+        self.pose = Pose(0.0, 0.0, 0.0)
+
+    def start(self, x_m: float, y_m: float, psi_rad: float) -> None:
+        self.pose = Pose(x_m, y_m, psi_rad)
+
+    def fly(self, omega_rad_s: float, tau_s: float, dt_s: float) -> dict[str, np.ndarray]:
+        steps = int(round(tau_s / dt_s))
+        p = self.pose
+        x, y, psi, w = self.turn_model.propagate(
+            p.x_m, p.y_m, p.psi_rad, omega_rad_s, dt_s, steps, p.omega_rad_s
+        )
+        self.pose = Pose(float(x[-1]), float(y[-1]), float(psi[-1]), float(w[-1]))
+        return {
+            "t_s": dt_s * np.arange(1, steps + 1),
+            "x_m": x,
+            "y_m": y,
+            "psi_rad": psi,
+            "load_factor": np.asarray(load_factor(w, self.speed_m_s), dtype=float),
+            "omega_ref_rad_s": w,
+        }
+
+
+def run_mission(
+    scenario: Scenario,
+    executor: Executor | None = None,
+    planner: StepPlanner | None = None,
+    progress=None,
+) -> MissionResult:
+    """Fly one mission: plan a step, fly it on ``executor``, replan from where the vehicle is.
+
+    ``planner`` (default: ``planners.make_planner``, the one of ``planner=``) is a
+    ``planners.StepPlanner``: the paper's plans every tau on the 3-DOF, a pattern planner
+    steers along its survey path. The mission ends when the budget is spent (the battery;
+    also T_f under the time constraint) or when the vehicle, once a decision has turned it
+    home (``Decision.homing``: S = 0 for rhc), comes within the capture radius of the exit
+    (docs/reproduction.md, reading 7).
+    """
+    started = time.perf_counter()
+    s = scenario.settings
+    region = build_region(scenario)
+    coverage = CoverageMap(region, scenario.sensor.radius_m)
+    executor = executor or KinematicExecutor(scenario.vehicle.speed_m_s)
+    planner = planner or make_planner(scenario, coverage, executor.turn_model)
+    power = PowerModel.build(scenario.vehicle, scenario.battery, s.power_mode, s.power_law)
+    airspace = Airspace.build(scenario)
+    e = scenario.entry
+    executor.start(e.x_m, e.y_m, e.psi_rad)
+    r = scenario.sensor.radius_m
+
+    state, energy, t = e, scenario.battery.usable_energy_j, 0.0
+    homing, reason = False, "max_steps"
+    columns: dict[str, list[np.ndarray]] = {}
+    records: list[StepRecord] = []
+    no_fly_m = 0.0
+
+    def record(name: str, values) -> None:
+        columns.setdefault(name, []).append(np.asarray(values, dtype=float))
+
+    for k in range(1, scenario.step_limit + 1):
+        if s.constraint == "time" and t >= s.duration_s - 1e-9:
+            reason = "time"
+            break
+        decision = planner.decide(state, energy, t)
+        flight = executor.fly(decision.omega_rad_s, planner.step_s, s.dt_s)
+        left, n = drain(energy, power.flight_power_w(flight), s.dt_s)
+        if n < len(flight["t_s"]):
+            reason = "energy"
+        if s.constraint == "time":
+            within = int(np.searchsorted(t + flight["t_s"], s.duration_s + 1e-9, side="right"))
+            if within < n:
+                n, reason = within, "time"
+        stall = getattr(executor, "alpha_stall_rad", None)
+        if stall is not None and "alpha_peak_rad" in flight:
+            over = np.flatnonzero(flight["alpha_peak_rad"][:n] > stall)
+            if over.size:  # the wing stalls: the mission ends there
+                n, reason = int(over[0]) + 1, "stall"
+        homing = homing or decision.homing
+        if homing:
+            d = np.hypot(
+                flight["x_m"][:n] - scenario.exit_xy[0], flight["y_m"][:n] - scenario.exit_xy[1]
+            )
+            hit = np.flatnonzero(d <= scenario.capture_radius_m)
+            if hit.size:
+                n, reason = int(hit[0]) + 1, "exit"
+        if n == 0:
+            break
+        fx = np.concatenate(([state.x_m], flight["x_m"][:n]))
+        fy = np.concatenate(([state.y_m], flight["y_m"][:n]))
+        before = coverage.covered_area_m2
+        local = coverage.window_box(fx.min() - r, fy.min() - r, fx.max() + r, fy.max() + r)
+        prefix = _prefix_new_area(fx, fy, r, local)
+        new = coverage.add(fx, fy)
+        prefix[-1] = new  # the global update is the reference; prefixes only fill in between
+        no_fly_m += airspace.inside_m(fx, fy)
+        for name, values in flight.items():
+            record(name, values[:n] + (t if name == "t_s" else 0.0))
+        record("omega_cmd_rad_s", np.full(n, decision.omega_rad_s))
+        record("energy_left_j", left[:n])
+        record("covered_area_m2", before + np.maximum.accumulate(prefix))
+        record("step", np.full(n, k))
+        record("x_plan_m", decision.plan_x_m[:n])
+        record("y_plan_m", decision.plan_y_m[:n])
+        records.append(
+            StepRecord(
+                k,
+                t,
+                decision.omega_rad_s,
+                decision.cost,
+                decision.priority,
+                decision.evaluations,
+                decision.outcome.new_area_m2,
+                new,
+            )
+        )
+        t += float(flight["t_s"][n - 1])
+        energy = float(left[n - 1])
+        rates = flight.get("omega_ref_rad_s")
+        omega_now = decision.omega_rad_s if rates is None else float(rates[n - 1])
+        state = Pose(float(fx[-1]), float(fy[-1]), float(flight["psi_rad"][n - 1]), omega_now)
+        if progress is not None:  # the caller's hook, once a step: progress(t_s, energy_j)
+            progress(t, energy)
+        if reason in ("energy", "time", "exit", "stall"):
+            break
+    if not columns:  # the budget could not pay for one integration step (the planner's turn)
+        raise ParameterError(
+            f"the budget flies not one integration step (dt_s={s.dt_s:g} s) of the first turn "
+            f"({scenario.battery.usable_energy_j:.3g} J, T_f {s.duration_s:g} s); allowed: a "
+            "larger battery.capacity_mah (or constraint.duration_s)"
+        )
+    trajectory = {name: np.concatenate(parts) for name, parts in columns.items()}
+    return MissionResult(
+        scenario=scenario,
+        trajectory=trajectory,
+        steps=records,
+        region=region,
+        uncovered=coverage.uncovered,
+        end_reason=reason,
+        wall_time_s=time.perf_counter() - started,
+        no_fly_violation_m=no_fly_m,
+        reference_xy=planner.reference_xy(),
+        altitude_m=getattr(executor, "altitude_m", None),
+    )
+
+
+PREFIX_EXACT = 128
+"""Steps of up to this many samples get every prefix's new area exactly; a longer step (tau
+above 12.8 s at dt_s = 0.1 s) gets it at this many evenly spaced prefixes, interpolated
+between them, so the cost of a step grows linearly with its length, not quadratically."""
+
+
+def _prefix_new_area(x: np.ndarray, y: np.ndarray, radius_m: float, window: Window) -> np.ndarray:
+    """New area covered by each prefix of a flown step (for the per-sample trajectory column)."""
+    if window.uncovered.is_empty:
+        return np.zeros(len(x) - 1)
+    n = len(x) - 1
+    if n > PREFIX_EXACT:
+        ends = np.unique(np.linspace(1, n, PREFIX_EXACT).round().astype(int))
+        swept = np.array([sweep(x[: i + 1], y[: i + 1], radius_m) for i in ends], dtype=object)
+        return np.interp(np.arange(1, n + 1), ends, window.new_areas(swept))
+    counts = np.arange(2, len(x) + 1)  # prefix i holds samples 0..i
+    idx = np.concatenate([np.arange(c) for c in counts])
+    lines = shapely.linestrings(x[idx], y[idx], indices=np.repeat(np.arange(len(counts)), counts))
+    return window.new_areas(shapely.buffer(lines, radius_m, quad_segs=QUAD_SEGS))
+
+
+__all__ = ["Executor", "KinematicExecutor", "run_mission"]
