@@ -100,7 +100,7 @@ def up_to_date(name: str, results: Path) -> int:
 
     from uavcover.cli import CONF_DIR, export_settings
     from uavcover.config import build_scenario, register_configs, sim_settings
-    from uavcover.sweep import RunCache, export_is_current, run_key
+    from uavcover.sweep import RunCache, export_is_current, paths_are_current, run_key
 
     csv = results / f"{name}.csv"
     if not csv.exists():
@@ -111,7 +111,7 @@ def up_to_date(name: str, results: Path) -> int:
     register_configs()
     cache = RunCache(results)
     keys = set()
-    export = None
+    export, paths = None, False
     with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
         for overrides in sweep_jobs(name, results):
             cfg = job_config(overrides)
@@ -125,7 +125,11 @@ def up_to_date(name: str, results: Path) -> int:
                 return 0
             keys.add(key)
             export = cfg.get("export_trajectory_tau_s")
+            paths = bool(cfg.get("export_paths"))
     if keys != set(rows["run_key"]):
+        return 0
+    if paths and not paths_are_current(rows, results, name):
+        print(f"[{name}] results/{name}_paths.json differs from the cache: re-writing")
         return 0
     if export is not None:
         tau = float(export)

@@ -3,7 +3,8 @@
 Top: the flown path and covered area of each planner (rows) on each region (columns).
 Bottom: (a) coverage and (b) distance from the exit at mission end, per region and planner.
 All under the same battery on the 6-DOF. Reads ``results/baselines.csv`` and, for the
-paths, the ``trajectory.csv`` / ``summary.json`` of each run in its ``run_dir``.
+paths and regions, ``results/baselines_paths.json`` (both committed: the figure needs no
+run cache).
 """
 
 from __future__ import annotations
@@ -36,17 +37,17 @@ REGIONS = {
 COLOURS = {"rhc": "tab:blue", "boustrophedon": "tab:orange", "spiral": "tab:green"}
 
 
-def _run_files(row: pd.Series, results: Path):
-    run_dir = Path(row["run_dir"])
-    if not run_dir.is_absolute():
-        run_dir = results.parent / run_dir
-    traj = pd.read_csv(run_dir / "trajectory.csv", usecols=["x_m", "y_m"])
-    summary = json.loads((run_dir / "summary.json").read_text())
+def _run_files(row: pd.Series, paths: dict):
+    """The run's flown path and its region, from ``baselines_paths.json`` (committed)."""
+    run = paths["runs"][str(row["run_key"])]
+    traj = pd.DataFrame({"x_m": run["x_m"], "y_m": run["y_m"]})
+    summary = {**row.to_dict(), **run}
     return traj, summary
 
 
 def make(results: Path, out: Path) -> common.FigureOutput:
     frame = common.load_results(results, EXPERIMENT)
+    paths = json.loads((results / f"{EXPERIMENT}_paths.json").read_text())
     regions = [r for r in REGIONS if r in set(frame["region"])]
     planners = [p for p in PLANNERS if p in set(frame["planner"])]
     fig = Figure(figsize=(13.0, 13.5), layout="constrained")
@@ -67,12 +68,12 @@ def make(results: Path, out: Path) -> common.FigureOutput:
             if rows.empty:
                 continue
             row = rows.iloc[0]
-            traj, summary = _run_files(row, results)
+            traj, summary = _run_files(row, paths)
             area = shapely.from_wkt(summary["region_wkt"])
             x, y = traj["x_m"].to_numpy(), traj["y_m"].to_numpy()
             zones = shapely.from_wkt(summary["no_fly_wkt"]) if summary.get("no_fly_wkt") else None
             exit_xy = (summary["exit_x_m"], summary["exit_y_m"])
-            if summary.get("origin_lat_deg") is not None:  # geographic: draw north up
+            if pd.notna(summary.get("origin_lat_deg")):  # geographic: draw north up
                 area, zones = (
                     None if g is None else shapely.transform(g, lambda c: c[:, ::-1])
                     for g in (area, zones)

@@ -87,7 +87,7 @@ def test_two_runs_of_the_same_config_give_identical_rows(tmp_path):
     for where in (a, b):
         assert sweep(where, "experiment=fig14_15", *TINY).returncode == 0
     ra, rb = read(a, "fig14_15"), read(b, "fig14_15")
-    drop = ["wall_time_s", "run_dir"]
+    drop = ["run_dir"]
     pd.testing.assert_frame_equal(ra.drop(columns=drop), rb.drop(columns=drop))
 
 
@@ -209,7 +209,7 @@ def test_two_sweeps_at_once_on_one_results_folder_give_a_single_sweeps_table(tmp
     alone = tmp_path / "alone"
     alone.mkdir()
     assert sweep(alone, *args, sim="kinematic").returncode == 0
-    drop = ["wall_time_s", "run_dir"]
+    drop = ["run_dir"]
     both, one = read(tmp_path, "fig13"), read(alone, "fig13")
     pd.testing.assert_frame_equal(both.drop(columns=drop), one.drop(columns=drop))
     cache, keys = entries(tmp_path)

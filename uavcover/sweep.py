@@ -39,7 +39,9 @@ CHOICE_COLUMNS = (
     "optimizer",
     "power_law",
 )
-NON_FIGURES = {"region_wkt", "no_fly_wkt", "labels"}
+NON_FIGURES = {"region_wkt", "no_fly_wkt", "labels", "wall_time_s"}
+"""Summary keys kept out of the tables: the geometry (in the paths export when a figure needs
+it), and the wall time, which differs on every run and would make a re-run rewrite them."""
 AD_HOC = "sweep"
 """``experiment_name`` of a sweep that names no experiment: its table is sweep-<time>.csv."""
 STATE = ".uavcover"
@@ -106,8 +108,8 @@ def config_columns(cfg: DictConfig, scenario=None) -> dict:
             region=sc.region_name,
             omega_bound_rad_s=(
                 sc.omega_bound_rad_s
-                if st.turn_rates == "range"
-                else max(abs(w) for w in st.discrete_set_rad_s)
+                if st.rhc.turn_rates == "range"
+                else max(abs(w) for w in st.rhc.discrete_set_rad_s)
             ),
             omega_max_rad_s=sc.vehicle.omega_max_rad_s,
             energy_budget_j=sc.battery.usable_energy_j,
@@ -302,6 +304,7 @@ def finish(
     started: float,
     order: dict[int, int] | None = None,
     export_tau_s: float | None = None,
+    export_paths: bool = False,
 ) -> tuple[pd.DataFrame, Path]:
     """Turn the sweep's rows into its table (and the figure's example run); returns both."""
     results_dir = Path(results_dir)
@@ -314,6 +317,8 @@ def finish(
         out = write_table(results_dir, name, frame)
         if export_tau_s is not None and len(frame):
             export_trajectory(frame, results_dir, name, float(export_tau_s))
+        if export_paths and len(frame):
+            write_paths(frame, results_dir, name)
     return frame, out
 
 
@@ -331,7 +336,67 @@ def export_trajectory(frame: pd.DataFrame, results_dir: Path, experiment: str, t
             log.warning("not exporting %s: its cache entry %s does not verify", stem, key)
             return
         cache.copy_out(key, "trajectory.csv", results_dir / f"{stem}_trajectory.csv")
-        cache.copy_out(key, "summary.json", results_dir / f"{stem}_summary.json")
+        out = results_dir / f"{stem}_summary.json"
+        tmp = out.with_name(f".{out.name}.partial")
+        tmp.write_text(committed_summary(cache.path(key) / "summary.json"))
+        tmp.replace(out)
+
+
+def committed_summary(path: Path) -> str:
+    """A run's summary.json as results/ keeps it: without ``wall_time_s``, which differs on
+    every run (so a re-run leaves the committed copy byte for byte)."""
+    summary = json.loads(Path(path).read_text())
+    summary.pop("wall_time_s", None)
+    return json.dumps(summary, indent=2) + "\n"
+
+
+PATHS_TOLERANCE_M = 0.1
+"""Douglas-Peucker tolerance of the flown paths in ``<experiment>_paths.json`` [m]: the
+drawn path and the area recomputed from it are then within 0.1 m of the flown ones."""
+
+
+def paths_document(frame: pd.DataFrame, results_dir: Path) -> dict:
+    """Each ok run's flown path (thinned, in cm) and its region and no-fly zones, from its
+    verified cache entry: what a figure that draws the paths needs, in a committed file."""
+    import shapely
+
+    cache = RunCache(results_dir)
+    runs = {}
+    for key in frame.loc[frame["status"] == "ok", "run_key"].astype(str):
+        summary = cache.get(key)
+        if summary is None:
+            raise ValueError(f"cache entry {key} does not verify; cannot export its path")
+        traj = pd.read_csv(cache.path(key) / "trajectory.csv", usecols=["x_m", "y_m"])
+        line = shapely.LineString(traj[["x_m", "y_m"]].to_numpy())
+        xy = shapely.get_coordinates(line.simplify(PATHS_TOLERANCE_M, preserve_topology=False))
+        runs[key] = {
+            "x_m": [round(float(v), 2) for v in xy[:, 0]],
+            "y_m": [round(float(v), 2) for v in xy[:, 1]],
+            **{k: summary.get(k) for k in ("region_wkt", "no_fly_wkt", "camera_radius_m")},
+        }
+    return {"tolerance_m": PATHS_TOLERANCE_M, "runs": runs}
+
+
+def paths_file(results_dir: Path, experiment: str) -> Path:
+    return Path(results_dir) / f"{experiment}_paths.json"
+
+
+def write_paths(frame: pd.DataFrame, results_dir: Path, experiment: str) -> Path:
+    """Write ``<experiment>_paths.json`` whole (temporary file, then rename)."""
+    out = paths_file(results_dir, experiment)
+    tmp = out.with_name(f".{out.name}.partial")
+    tmp.write_text(json.dumps(paths_document(frame, results_dir), sort_keys=True) + "\n")
+    tmp.replace(out)
+    return out
+
+
+def paths_are_current(frame: pd.DataFrame, results_dir: Path, experiment: str) -> bool:
+    """True if ``<experiment>_paths.json`` is what :func:`write_paths` would write now."""
+    path = paths_file(results_dir, experiment)
+    try:
+        return json.loads(path.read_text()) == paths_document(frame, results_dir)
+    except (OSError, ValueError):
+        return False
 
 
 def export_is_current(results_dir: Path, experiment: str, tau: float, key: str) -> bool:
@@ -343,11 +408,14 @@ def export_is_current(results_dir: Path, experiment: str, tau: float, key: str) 
         return False
     manifest = json.loads((cache.path(key) / "manifest.json").read_text())
     stem = f"{experiment}_tau{tau:g}"
-    for name in ("trajectory.csv", "summary.json"):
-        copy = Path(results_dir) / f"{stem}_{name}"
-        if not copy.is_file() or file_digest(copy)[1] != manifest["files"][name]["sha256"]:
-            return False
-    return True
+    copy = Path(results_dir) / f"{stem}_trajectory.csv"
+    if not copy.is_file() or file_digest(copy)[1] != manifest["files"]["trajectory.csv"]["sha256"]:
+        return False
+    copy = Path(results_dir) / f"{stem}_summary.json"
+    try:
+        return copy.read_text() == committed_summary(cache.path(key) / "summary.json")
+    except OSError:
+        return False
 
 
 def _labels(column: pd.Series) -> pd.Series:

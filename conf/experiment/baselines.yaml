@@ -13,6 +13,7 @@ defaults:
 
 experiment_name: baselines
 plot: false
+export_paths: true  # figures/baselines.py draws every path: results/baselines_paths.json
 tau: 6.0
 turn_rates:
   bound_rad_s: 0.3142

@@ -81,6 +81,7 @@ class UavcoverSweeper(BasicSweeper):
                 started,
                 order,
                 self.config.get("export_trajectory_tau_s"),
+                bool(self.config.get("export_paths")),
             )
             name = table.stem
             print(sw.summary_table(frame, name, swept), file=sys.stderr)

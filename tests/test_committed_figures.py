@@ -1,0 +1,29 @@
+"""`make figures` works from the committed results alone (a fresh clone has no run cache),
+and the committed report is what those results say."""
+
+import shutil
+import sys
+
+from conftest import REPO
+
+sys.path.insert(0, str(REPO))
+
+from experiments import report  # noqa: E402
+from figures import make_all  # noqa: E402
+
+
+def committed_results(tmp_path):
+    """A copy of results/ as a fresh clone has it: the tables and exported files, no runs/."""
+    out = tmp_path / "results"
+    out.mkdir()
+    for path in [*(REPO / "results").glob("*.csv"), *(REPO / "results").glob("*.json")]:
+        shutil.copy2(path, out / path.name)
+    return out
+
+
+def test_every_figure_draws_from_the_committed_results_alone(tmp_path):
+    results = committed_results(tmp_path)
+    outputs = make_all.main(["--results", str(results), "--out", str(tmp_path / "figures")])
+    assert set(outputs) == {s.__name__.rsplit(".", 1)[-1] for s in make_all.SCRIPTS}
+    text, _ = report.build(results, REPO / "figures")
+    assert text == (REPO / "docs" / "results.md").read_text()
