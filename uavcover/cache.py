@@ -56,7 +56,9 @@ def run_key(scenario: Scenario, sim: dict) -> str:
     st = s["settings"]
     rhc = st["rhc"]
     if rhc["turn_rates"] == "discrete":
-        st["range_bound_rad_s"] = rhc["optimizer"] = rhc["xatol_rad_s"] = rhc["grid_points"] = None
+        rhc["optimizer"] = rhc["xatol_rad_s"] = rhc["grid_points"] = None
+        if st["planner"] == "rhc":  # the survey planners still turn at the range's bound
+            st["range_bound_rad_s"] = None
     else:
         rhc["discrete_set_rad_s"] = None
     if st["constraint"] == "energy":
