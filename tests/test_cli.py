@@ -65,6 +65,7 @@ def test_default_command_flies_the_paper_mission(tmp_path):
     assert not list(run.glob(".partial-*"))
 
 
+@pytest.mark.slow  # test_sixdof_envelope flies every combination too, checking more
 @pytest.mark.parametrize(
     "choice", list(itertools.product(*GROUPS.values())), ids=lambda c: "-".join(c)
 )

@@ -20,8 +20,12 @@ EXPERIMENTS = {
     "fig14_15": 2,
     "exit_reserve": 2,
     "airframe_power": 4,
+    "baselines": 6,
 }
-"""Distinct runs per tau of each experiment."""
+"""Distinct runs per tau of each experiment (with ``NARROWER``'s overrides)."""
+NARROWER = {"baselines": ["region=paper_square,field_no_fly"]}
+"""Overrides that keep an experiment's test short: two of its four regions."""
+CONFIGS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
 
 TINY = ["tau=2,3", "mission.max_steps=2"]
 
@@ -43,9 +47,13 @@ def read(tmp_path, experiment) -> pd.DataFrame:
     return pd.read_csv(tmp_path / "results" / f"{experiment}.csv")
 
 
-@pytest.mark.parametrize("experiment", list(EXPERIMENTS))
+def test_every_experiment_config_is_tested():
+    assert sorted(EXPERIMENTS) == CONFIGS  # a new conf/experiment/*.yaml needs its count here
+
+
+@pytest.mark.parametrize("experiment", CONFIGS)
 def test_every_experiment_runs_end_to_end(tmp_path, experiment):
-    proc = sweep(tmp_path, f"experiment={experiment}", *TINY)
+    proc = sweep(tmp_path, f"experiment={experiment}", *TINY, *NARROWER.get(experiment, []))
     assert proc.returncode == 0, proc.stderr[-2000:]
     frame = read(tmp_path, experiment)
     assert len(frame) == 2 * EXPERIMENTS[experiment]
@@ -80,6 +88,7 @@ def test_a_second_sweep_flies_nothing_and_writes_the_same_rows(tmp_path):
     pd.testing.assert_frame_equal(rows1, rows2)
 
 
+@pytest.mark.slow  # the concurrent-sweeps test below also compares two flights of one table
 def test_two_runs_of_the_same_config_give_identical_rows(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir()
