@@ -53,9 +53,11 @@ def compose_scenario(overrides=()) -> Scenario:
     return build_scenario(compose_config(overrides))
 
 
-def run_cli(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    """Run the ``uavcover`` command in a subprocess, as a user would."""
+def run_cli(args: list[str], cwd: Path, **extra_env: str) -> subprocess.CompletedProcess:
+    """Run the ``uavcover`` command in a subprocess, as a user would (with ``extra_env``
+    added to the environment)."""
     env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    env.update(extra_env)
     return subprocess.run(
         [sys.executable, "-m", "uavcover.cli", *args],
         cwd=cwd,

@@ -120,20 +120,6 @@ def test_sweep_through_submitit_local(tmp_path):
 KINEMATIC = ["sim=kinematic", "mission.max_steps=2"]
 
 
-def run_env(args, cwd, **env):
-    """``run_cli`` with extra environment variables."""
-    full = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
-    full.update(env)
-    return subprocess.run(
-        [sys.executable, "-m", "uavcover.cli", *args],
-        cwd=cwd,
-        env=full,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-
-
 def adhoc(tmp_path, *args):
     return run_cli(["-m", *args, *KINEMATIC, f"results_dir={tmp_path / 'results'}"], tmp_path)
 
@@ -245,7 +231,7 @@ def test_a_second_reproduce_on_one_results_folder_exits_2_naming_the_first(tmp_p
 
 def test_a_killed_worker_becomes_a_failed_row_and_the_others_finish(tmp_path):
     """Before: joblib's TerminatedWorkerError aborted the sweep, no CSV, most jobs unrun."""
-    proc = run_env(
+    proc = run_cli(
         [
             "-m",
             "experiment=fig10_11",
