@@ -225,7 +225,10 @@ def _reproduce(args) -> int:
             f"hydra.sweep.dir={args.results.parent / 'multirun' / name}",
             *args.overrides,
         ]
-        if run(sweep) != 0:
+        status = run(sweep)
+        if status == 3:  # every run flew; some ended before the exit or their budget (warned)
+            continue
+        if status != 0:
             csv = args.results / f"{name}.csv"
             rows = pd.read_csv(csv) if csv.exists() else pd.DataFrame()
             bad = rows[rows["status"] != "ok"] if len(rows) else rows

@@ -28,6 +28,8 @@ NARROWER = {"baselines": ["region=paper_square,field_no_fly"]}
 CONFIGS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
 
 TINY = ["tau=2,3", "mission.max_steps=2"]
+EARLY = 3
+"""Exit status of a sweep whose runs stop at mission.max_steps (a warning, files written)."""
 
 
 def sweep(tmp_path, *args, sim="sixdof"):
@@ -54,7 +56,7 @@ def test_every_experiment_config_is_tested():
 @pytest.mark.parametrize("experiment", CONFIGS)
 def test_every_experiment_runs_end_to_end(tmp_path, experiment):
     proc = sweep(tmp_path, f"experiment={experiment}", *TINY, *NARROWER.get(experiment, []))
-    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
     frame = read(tmp_path, experiment)
     assert len(frame) == 2 * EXPERIMENTS[experiment]
     assert set(frame["status"]) == {"ok"}
@@ -83,7 +85,7 @@ def test_a_second_sweep_flies_nothing_and_writes_the_same_rows(tmp_path):
     rows1 = read(tmp_path, "fig13")
     second = sweep(tmp_path, "experiment=fig13", *TINY, sim="kinematic")
     rows2 = read(tmp_path, "fig13")
-    assert first.returncode == second.returncode == 0
+    assert first.returncode == second.returncode == EARLY
     assert second.stderr.count(": cached)") == 4 and first.stderr.count(": cached)") == 0
     pd.testing.assert_frame_equal(rows1, rows2)
 
@@ -94,7 +96,7 @@ def test_two_runs_of_the_same_config_give_identical_rows(tmp_path):
     a.mkdir()
     b.mkdir()
     for where in (a, b):
-        assert sweep(where, "experiment=fig14_15", *TINY).returncode == 0
+        assert sweep(where, "experiment=fig14_15", *TINY).returncode == EARLY
     ra, rb = read(a, "fig14_15"), read(b, "fig14_15")
     drop = ["run_dir"]
     pd.testing.assert_frame_equal(ra.drop(columns=drop), rb.drop(columns=drop))
@@ -110,7 +112,7 @@ def test_sweep_through_submitit_local(tmp_path):
         "hydra/launcher=submitit_local",
         sim="kinematic",
     )
-    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
     frame = read(tmp_path, "fig13")
     assert len(frame) == 2 and set(frame["status"]) == {"ok"}
 
@@ -163,7 +165,7 @@ def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, m
         reproduce, "sweep_jobs", lambda name, results: [[*job, f"results_dir={results}"]]
     )
     results = tmp_path / "results"
-    assert sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic").returncode == 0
+    assert sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic").returncode == EARLY
     assert reproduce.up_to_date("fig10_11", results) == 1
     (key,) = pd.read_csv(results / "fig10_11.csv")["run_key"]
     good = (results / "runs" / key / "trajectory.csv").read_bytes()
@@ -171,7 +173,7 @@ def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, m
     assert reproduce.up_to_date("fig10_11", results) == 0
     again = sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic")
     logged = [ln for ln in (again.stdout + again.stderr).splitlines() if "verification" in ln]
-    assert again.returncode == 0 and len(logged) == 1
+    assert again.returncode == EARLY and len(logged) == 1
     assert key in logged[0] and "trajectory.csv: 1000 bytes" in logged[0]
     assert ": cached)" not in again.stderr
     assert (results / "runs" / key / "trajectory.csv").read_bytes() == good
@@ -200,10 +202,10 @@ def test_two_sweeps_at_once_on_one_results_folder_give_a_single_sweeps_table(tmp
         for _ in range(2)
     ]
     outs = [p.communicate(timeout=300) for p in procs]
-    assert [p.returncode for p in procs] == [0, 0], outs[0][1][-2000:]
+    assert [p.returncode for p in procs] == [EARLY, EARLY], outs[0][1][-2000:]
     alone = tmp_path / "alone"
     alone.mkdir()
-    assert sweep(alone, *args, sim="kinematic").returncode == 0
+    assert sweep(alone, *args, sim="kinematic").returncode == EARLY
     drop = ["run_dir"]
     both, one = read(tmp_path, "fig13"), read(alone, "fig13")
     pd.testing.assert_frame_equal(both.drop(columns=drop), one.drop(columns=drop))
@@ -290,7 +292,7 @@ def test_ad_hoc_sweeps_keep_their_own_tidy_tables(tmp_path):
     radius x capacity sweep's summary was one cell, on Hydra's one-at-a-time launcher."""
     first = adhoc(tmp_path, "sensor.radius_m=40,50", "battery.capacity_mah=1000,2200")
     second = adhoc(tmp_path, "mission.entry.heading_deg=0,90")
-    assert first.returncode == second.returncode == 0, first.stderr[-2000:]
+    assert first.returncode == second.returncode == EARLY, first.stderr[-2000:]
     assert "Joblib.Parallel(n_jobs=-1" in first.stdout + first.stderr
     tables = sorted((tmp_path / "results").glob("sweep-*.csv"))
     assert len(tables) == 2

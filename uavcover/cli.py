@@ -24,7 +24,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from .config import ExportConf, SimConf, build_scenario, register_configs, sim_settings
 from .params import ParameterError
-from .result import MissionResult
+from .result import NORMAL_ENDS, MissionResult
 
 log = logging.getLogger("uavcover")
 CONF_DIR = str(
@@ -34,7 +34,6 @@ EXIT_BAD_INPUT = 2
 EXIT_ABNORMAL_END = 3
 """A mission that ended other than at the exit or with its budget spent (``max_steps``, or
 ``stall`` on the 6-DOF): its files are written, a warning says why, and the exit status is 3."""
-NORMAL_ENDS = ("exit", "energy", "time")
 OUTPUT_FILES = (
     "trajectory.csv",
     "summary.json",
@@ -489,6 +488,14 @@ def main(argv: list[str] | None = None) -> None:
             f"{LAST_SWEEP['experiment']} failed: " + "; ".join(LAST_SWEEP["failed"]) + "\n"
         )
         raise SystemExit(1)
+    if LAST_SWEEP.get("early"):  # every run flew, but some ended before exit or budget
+        sys.stderr.write(
+            f"uavcover: warning: {len(LAST_SWEEP['early'])} run(s) of "
+            f"{LAST_SWEEP['experiment']} ended before the exit or their budget: "
+            + "; ".join(LAST_SWEEP["early"])
+            + f"; exit status {EXIT_ABNORMAL_END}\n"
+        )
+        raise SystemExit(EXIT_ABNORMAL_END)
 
 
 def _fail(message: str) -> None:

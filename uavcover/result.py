@@ -13,6 +13,10 @@ from . import tracking
 from .coverage import sweep
 from .params import Scenario
 
+NORMAL_ENDS = ("exit", "energy", "time")
+"""The ends a mission is meant to have: at the exit, or with its budget spent. Any other
+(``max_steps``, ``stall``) is reported loudly and exits 3."""
+
 TRAJECTORY_COLUMNS = (
     "t_s",
     "x_m",

@@ -47,6 +47,7 @@ class UavcoverSweeper(BasicSweeper):
     def sweep(self, arguments: list[str]) -> Any:
         from uavcover import sweep as sw
         from uavcover.progress import SweepProgress
+        from uavcover.result import NORMAL_ENDS
 
         assert self.config is not None and self.launcher is not None
         started = time.time()
@@ -98,6 +99,11 @@ class UavcoverSweeper(BasicSweeper):
                 failed=[
                     f"{r.get('overrides') or 'tau=' + str(r.get('tau_s'))}: {r['error']}"
                     for _, r in failed.iterrows()
+                ],
+                early=[
+                    f"{r.get('overrides') or 'tau=' + str(r.get('tau_s'))}: {r['end_reason']}"
+                    for _, r in frame.iterrows()
+                    if r.get("status") == "ok" and r.get("end_reason") not in NORMAL_ENDS
                 ],
             )
         finally:
