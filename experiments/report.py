@@ -121,7 +121,8 @@ def tau6_tracking(results: Path, s6: dict) -> dict[str, float]:
         f["y_m"].to_numpy(float),
         f["x_plan_m"].to_numpy(float),
         f["y_plan_m"].to_numpy(float),
-        f["omega_cmd_rad_s"].to_numpy(float),
+        # the rates the planner's turn model flew (roll-in included), as result.py does
+        f["omega_ref_rad_s" if "omega_ref_rad_s" in f else "omega_cmd_rad_s"].to_numpy(float),
         float(f["psi_rad"].iat[0]),
         float(s6["speed_m_s"]),
         float(s6["dt_s"]),

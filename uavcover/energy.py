@@ -158,10 +158,6 @@ class PowerModel:
         """How long straight-and-level flight lasts on ``battery`` [s]."""
         return battery.usable_energy_j / float(self.power_w(1.0))
 
-    def over_aero_power(self, vehicle: Vehicle, law: str) -> float:
-        """Level power over eq. (14)'s aerodynamic power v D at n = 1 [-] (documented)."""
-        return float(self.power_w(1.0)) / float(aero_power_w(vehicle, 1.0, law))
-
 
 def drain(energy_j: float, power_w: np.ndarray, dt_s: float) -> tuple[np.ndarray, int]:
     """Energy ledger of eq. (6c): energy left after each sample, and how many samples fit.

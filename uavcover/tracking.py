@@ -40,9 +40,6 @@ KEY_OPEN_LOOP = "tracking_error_open_loop_pct"
 """summary.json key of reading C."""
 KEYS = (KEY, KEY_FINAL_DISTANCE, KEY_OPEN_LOOP)
 
-READING = "planned-vs-flown distance as % of the distance travelled so far"
-"""Reading A in words, for figure and report text."""
-
 
 @dataclass(frozen=True)
 class TrackingError:
