@@ -1,7 +1,6 @@
 """Survey patterns, example regions, no-fly zones, exports and their bad input."""
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -9,10 +8,9 @@ import shapely
 from conftest import compose_config, run_cli
 
 from uavcover.cli import run_mission_from_config
-from uavcover.coverage import sweep
 from uavcover.export import read_plan_waypoints
 from uavcover.params import ParameterError
-from uavcover.planners.boustrophedon import boustrophedon_legs
+from uavcover.planners.lanes import covered_m2, lane_cells
 from uavcover.regions import EXAMPLES_DIR, LocalFrame, load_area
 
 R = 50.0
@@ -20,17 +18,34 @@ EXAMPLES = sorted(p.stem for p in EXAMPLES_DIR.glob("*.geojson"))
 PLANNERS = ["rhc", "boustrophedon", "spiral"]
 
 
-def test_boustrophedon_lanes_on_a_rectangle_cover_the_analytic_area():
-    w, h = 900.0, 600.0  # h is a multiple of the swath 2 r
+def test_boustrophedon_lanes_on_a_rectangle_cover_it_in_one_cell():
+    w, h = 900.0, 600.0  # h is a multiple of the swath 2 r: lanes exactly 2 r apart
     rect = shapely.box(0, 0, w, h)
-    legs = boustrophedon_legs(rect, R, 0.0)
-    assert len(legs) == h / (2 * R)
-    seen = shapely.union_all([sweep(x, y, R) for x, y, _ in legs]).intersection(rect)
-    # each lane is w - 2 r long, r in from the ends; its round caps just reach the edges
-    analytic = h * (w - 2 * R) + len(legs) * math.pi * R**2
-    assert seen.area == pytest.approx(analytic, rel=2e-3)
-    offsets = sorted({round(float(y[0]), 6) for _, y, _ in legs})
-    assert np.allclose(np.diff(offsets), 2 * R) and offsets[0] == pytest.approx(R)
+    (cell,) = lane_cells(rect, 0.0, R, 2 * R, 0.0)
+    assert len(cell.legs) == h / (2 * R)
+    ys = [leg.y0 for leg in cell.legs]
+    assert np.allclose(np.diff(ys), 2 * R) and ys[0] == pytest.approx(R)
+    # spacing 2 r: the footprint reaches the edge across the whole strip only at the edge
+    assert all(leg.x0 == pytest.approx(0.0) and leg.x1 == pytest.approx(w) for leg in cell.legs)
+    assert covered_m2(list(cell.legs), R, rect) == pytest.approx(w * h, rel=1e-3)
+
+
+def test_boustrophedon_cells_split_where_the_lanes_do():
+    # a U: two arms joined at the bottom; lanes along x cut the arms apart above the base
+    u = shapely.box(0, 0, 600, 600).difference(shapely.box(200, 200, 400, 700))
+    cells = lane_cells(u, 0.0, R, 2 * R, 0.0)
+    assert len(cells) == 3  # the base, and each arm
+    for cell in cells:
+        ys = [leg.y0 for leg in cell.legs]
+        assert np.all(np.diff(ys) > 0)  # consecutive lanes
+        for leg in cell.legs:
+            assert u.buffer(1e-6).contains(shapely.LineString([(leg.x0, leg.y0), (leg.x1, leg.y1)]))
+    # a band across the field splits it: two cells, neither crossing the band
+    band = shapely.box(0, 280, 600, 320)
+    split = shapely.box(0, 0, 600, 600).difference(band)
+    cells = lane_cells(split, 0.0, R, 2 * R, 0.0)
+    assert len(cells) == 2
+    assert all(not band.intersects(shapely.Point(g.x0, g.y0)) for c in cells for g in c.legs)
 
 
 @pytest.fixture(scope="module")
@@ -219,3 +234,45 @@ def test_bad_region_files_get_one_line_exit_2_and_no_files(tmp_path, name):
 def test_unknown_region_name_lists_the_shipped_ones():
     with pytest.raises(ParameterError, match="l_shape"):
         load_area("no_such_region")
+
+
+CORRIDOR_FIELD = [
+    "region='POLYGON((0 0, 900 0, 900 700, 0 700, 0 0))'",
+    "no_fly='POLYGON((430 -50, 460 -50, 470 750, 440 750, 430 -50))'",
+    "mission.entry.x_m=20",
+    "mission.entry.y_m=20",
+    "mission.exit.x_m=20",
+    "mission.exit.y_m=680",
+    "sim=kinematic",
+    "turn_rates.bound_rad_s=0.3142",
+]
+
+
+@pytest.mark.parametrize("planner", ["boustrophedon", "spiral"])
+def test_surveys_keep_out_of_a_corridor_that_splits_the_field(planner):
+    # the corridor runs past both edges: the far half is reached round its ends, never across
+    result = run_mission_from_config(compose_config([*CORRIDOR_FIELD, f"planner={planner}"]))
+    s = result.summary()
+    assert s["no_fly_violation_m"] == 0.0
+    assert s["no_fly_clearance_m"] > 0.0
+    assert s["end_reason"] == "exit"
+    planned = shapely.LineString(result.reference_xy)
+    zone = shapely.from_wkt(result.scenario.no_fly_wkt)
+    assert planned.distance(zone) >= result.scenario.no_fly_margin_m - 1e-6
+
+
+def test_a_survey_with_no_room_to_leave_the_entry_is_refused():
+    # the entry sits in a pocket walled in by zones closer than the margin allows
+    walls = "MULTIPOLYGON(((0 40, 200 40, 200 60, 0 60, 0 40)), ((40 0, 60 0, 60 30, 40 30, 40 0)))"
+    cfg = compose_config(
+        [
+            "region='POLYGON((0 0, 800 0, 800 800, 0 800, 0 0))'",
+            f"no_fly='{walls}'",
+            "mission.entry.x_m=20",
+            "mission.entry.y_m=20",
+            "planner=boustrophedon",
+            "sim=kinematic",
+        ]
+    )
+    with pytest.raises(ParameterError, match="no_fly_margin_m"):
+        run_mission_from_config(cfg)

@@ -1,43 +1,73 @@
 """The mission's airspace: the region it covers and the no-fly zones no planner may enter.
 
-Shared by the planners (which keep out of the zones) and the mission loop (which measures
-how far the flown path entered them); it depends on neither.
+No-fly zones are a hard constraint on the *flown* path. Every planner keeps its planned
+path ``mission.no_fly_margin_m`` off the zones (the keep-out: the zones grown by the
+margin), so that the tracking error of the follower and of the 6-DOF stays outside them;
+the mission loop measures what the flown path did at every integration step. Routes
+around the zones (survey transits, the rhc's way home) run on a visibility graph whose
+nodes sit a turn radius off the zones' corners, so the aircraft can fly round them.
+
+Shared by the planners and the mission loop; it depends on neither.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import shapely
+from scipy.sparse.csgraph import dijkstra
 
 from .coverage import check_region, parse_region
 from .params import Scenario
 from .regions import check_entry_exit
 
+ROUTE_QUAD_SEGS = 4
+"""Arc segments per quarter circle of the zones grown by a turn radius, whose vertices are
+the route graph's nodes: a route round a corner turns by at most 22.5 deg per vertex."""
+
 
 class Airspace:
-    """No-fly zones as a hard constraint: a path may not enter them, and must end far enough
-    away to turn clear (one turn radius at the rate bound, the tightest turn it may fly)."""
+    """No-fly zones with the clearance every planned path keeps.
 
-    def __init__(self, no_fly, clearance_m: float) -> None:
-        self.no_fly = no_fly
-        self.clearance_m = clearance_m
-        if no_fly is not None:
-            shapely.prepare(no_fly)
+    Attributes
+    ----------
+    no_fly : the zones (None when there are none).
+    margin_m : how far every planned path stays off the zones [m].
+    turn_radius_m : the tightest turn the planners may command [m]; routes pass the zones'
+        corners this far off, and a rhc step must end where it can still turn clear.
+    keep_out : the zones grown by the margin (prepared), or None.
+    """
+
+    def __init__(self, no_fly, margin_m: float = 0.0, turn_radius_m: float = 0.0) -> None:
+        self.no_fly = None if no_fly is None or no_fly.is_empty else no_fly
+        self.margin_m = float(margin_m)
+        self.turn_radius_m = float(turn_radius_m)
+        self.keep_out = None
+        self._nodes = np.empty((0, 2))
+        if self.no_fly is not None:
+            shapely.prepare(self.no_fly)
+            self.keep_out = self.no_fly.buffer(self.margin_m) if self.margin_m > 0 else self.no_fly
+            shapely.prepare(self.keep_out)
+            ring = self.no_fly.buffer(
+                max(self.turn_radius_m, self.margin_m) + 0.5, quad_segs=ROUTE_QUAD_SEGS
+            )
+            nodes = shapely.get_coordinates(ring.boundary)
+            self._nodes = np.unique(nodes.round(6), axis=0)
+        self._to_goal: dict[tuple[float, float], np.ndarray] = {}
+        self._apsp: np.ndarray | None = None
 
     @classmethod
     def build(cls, scenario: Scenario) -> Airspace:
         zones = build_no_fly(scenario)
-        clearance = scenario.vehicle.speed_m_s / scenario.omega_bound_rad_s
-        return cls(None if zones.is_empty else zones, clearance)
+        turn = scenario.vehicle.speed_m_s / scenario.omega_bound_rad_s
+        return cls(zones, scenario.no_fly_margin_m, turn)
 
-    def violation_m(self, x: np.ndarray, y: np.ndarray) -> float:
-        """Length of the path inside the zones plus the end's clearance deficit [m]."""
-        if self.no_fly is None:
-            return 0.0
-        inside = self.inside_m(x, y)
-        gap = float(shapely.distance(self.no_fly, shapely.Point(x[-1], y[-1])))
-        return inside + max(0.0, self.clearance_m - gap)
+    @property
+    def empty(self) -> bool:
+        return self.no_fly is None
 
+    # -- what a path did ------------------------------------------------------------------------
     def inside_m(self, x: np.ndarray, y: np.ndarray) -> float:
         """Length of the polyline (x, y) inside the no-fly zones [m]."""
         if self.no_fly is None or len(x) < 2:
@@ -46,6 +76,140 @@ class Airspace:
         if not shapely.intersects(self.no_fly, line):
             return 0.0
         return float(shapely.intersection(self.no_fly, line).length)
+
+    def clearance_m(self, x: np.ndarray, y: np.ndarray) -> float:
+        """Signed closest approach of the points to the zones: the distance to the nearest
+        zone, or minus the depth of the deepest point inside one [m]; inf without zones."""
+        if self.no_fly is None or len(x) == 0:
+            return math.inf
+        pts = shapely.points(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        inside = shapely.contains_xy(self.no_fly, x, y)
+        out = shapely.distance(self.no_fly, pts[~inside]).min() if (~inside).any() else math.inf
+        if not inside.any():
+            return float(out)
+        depth = shapely.distance(self.no_fly.boundary, pts[inside]).max()
+        return -float(depth)
+
+    def violation_m(self, x: np.ndarray, y: np.ndarray) -> float:
+        """Length of the polyline inside the keep-out plus how far its end falls short of a
+        turn radius off the zones [m] (0 for a path that keeps the margin and can turn clear)."""
+        if self.no_fly is None:
+            return 0.0
+        inside = 0.0
+        if len(x) >= 2:
+            line = shapely.LineString(np.column_stack([x, y]))
+            if shapely.intersects(self.keep_out, line):
+                inside = float(shapely.intersection(self.keep_out, line).length)
+        gap = float(shapely.distance(self.no_fly, shapely.Point(x[-1], y[-1])))
+        return inside + max(0.0, self.turn_radius_m - gap)
+
+    # -- what a plan may do ---------------------------------------------------------------------
+    def clear(self, x: np.ndarray, y: np.ndarray) -> bool:
+        """Whether the polyline (x, y) keeps the margin off every zone."""
+        if self.keep_out is None:
+            return True
+        if len(x) == 1:
+            return not shapely.intersects_xy(self.keep_out, float(x[0]), float(y[0]))
+        return not shapely.intersects(self.keep_out, shapely.LineString(np.column_stack([x, y])))
+
+    def clear_many(self, paths: np.ndarray) -> np.ndarray:
+        """``clear`` of many polylines at once: ``paths`` is (k, n, 2); (k,) booleans."""
+        if self.keep_out is None:
+            return np.ones(len(paths), dtype=bool)
+        lines = shapely.linestrings(paths)
+        return ~shapely.intersects(self.keep_out, lines)
+
+    def _visible(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment a[i] -> b[i] keeps the margin ((n, 2) each)."""
+        same = np.all(np.abs(a - b) < 1e-9, axis=1)
+        segs = shapely.linestrings(np.stack([a, np.where(same[:, None], b + 1e-6, b)], axis=1))
+        return ~shapely.intersects(self.keep_out, segs)
+
+    def _graph(self, nodes: np.ndarray) -> np.ndarray:
+        n = len(nodes)
+        a, b = np.repeat(nodes, n, axis=0), np.tile(nodes, (n, 1))
+        length = np.hypot(*(a - b).T)
+        ok = self._visible(a, b) & (length > 0)
+        return np.where(ok, length, 0.0).reshape(n, n)
+
+    def route(self, a, b) -> np.ndarray | None:
+        """The shortest polyline from point ``a`` to point ``b`` that keeps the margin,
+        through the route nodes ((k, 2), ends included); None if there is none."""
+        a, b = np.asarray(a[:2], dtype=float), np.asarray(b[:2], dtype=float)
+        if self.keep_out is None or self._visible(a[None], b[None])[0]:
+            return np.vstack([a, b])
+        nodes = np.vstack([a, b, self._nodes])
+        dist, pred = dijkstra(self._graph(nodes), indices=0, return_predecessors=True)
+        if not np.isfinite(dist[1]):
+            return None
+        order, k = [1], 1
+        while k != 0:
+            k = pred[k]
+            order.append(k)
+        return nodes[order[::-1]]
+
+    def distance_to(self, goal, points: np.ndarray) -> np.ndarray:
+        """Length of the shortest margin-keeping route from each point (n, 2) to ``goal`` [m]
+        (the straight distance without zones; inf where no route exists)."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        g = np.asarray(goal[:2], dtype=float)
+        direct = np.hypot(points[:, 0] - g[0], points[:, 1] - g[1])
+        if self.keep_out is None:
+            return direct
+        key = (float(g[0]), float(g[1]))
+        if key not in self._to_goal:  # node -> goal distances, once per goal
+            nodes = np.vstack([g, self._nodes])
+            self._to_goal[key] = dijkstra(self._graph(nodes), indices=0)[1:]
+        to_goal = self._to_goal[key]
+        n, m = len(points), len(self._nodes)
+        out = np.where(self._visible(points, np.broadcast_to(g, points.shape)), direct, np.inf)
+        if m == 0:
+            return out
+        a = np.repeat(points, m, axis=0)
+        b = np.tile(self._nodes, (n, 1))
+        via = np.where(self._visible(a, b), np.hypot(*(a - b).T), np.inf).reshape(n, m)
+        return np.minimum(out, (via + to_goal[None, :]).min(axis=1))
+
+    def route_lengths(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Route lengths from a[i] to b[i], (n,) [m] (as ``pairwise``, pair by pair)."""
+        a, b = np.atleast_2d(a).astype(float), np.atleast_2d(b).astype(float)
+        direct = np.hypot(*(a - b).T)
+        if self.keep_out is None:
+            return direct
+        seen = self._visible(a, b)
+        out = direct.copy()
+        for i in np.flatnonzero(~seen):
+            out[i] = self.pairwise(a[i : i + 1], b[i : i + 1])[0, 0]
+        return out
+
+    def pairwise(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Route lengths from every point of ``a`` (n, 2) to every point of ``b`` (m, 2),
+        (n, m) [m]: the straight distance where it keeps the margin, else the shortest way
+        through the route nodes (inf where there is none)."""
+        a, b = np.atleast_2d(a).astype(float), np.atleast_2d(b).astype(float)
+        n, m = len(a), len(b)
+        aa, bb = np.repeat(a, m, axis=0), np.tile(b, (n, 1))
+        direct = np.hypot(*(aa - bb).T).reshape(n, m)
+        if self.keep_out is None:
+            return direct
+        seen = self._visible(aa, bb).reshape(n, m)
+        if seen.all() or len(self._nodes) == 0:
+            return np.where(seen, direct, np.inf)
+        if self._apsp is None:  # node -> node route lengths, once
+            self._apsp = dijkstra(self._graph(self._nodes))
+        k = len(self._nodes)
+
+        def to_nodes(p: np.ndarray) -> np.ndarray:
+            pp, nn = np.repeat(p, k, axis=0), np.tile(self._nodes, (len(p), 1))
+            d = np.hypot(*(pp - nn).T)
+            return np.where(self._visible(pp, nn), d, np.inf).reshape(len(p), k)
+
+        da, db = to_nodes(a), to_nodes(b)  # (n, k), (m, k)
+        via = np.empty((n, m))
+        for i in range(0, n, 8):  # a -> node u -> node v -> b, a few rows at a time
+            via_a = (da[i : i + 8, :, None] + self._apsp[None, :, :]).min(axis=1)
+            via[i : i + 8] = (via_a[:, None, :] + db[None, :, :]).min(axis=2)
+        return np.where(seen, direct, via)
 
 
 def build_region(scenario: Scenario):

@@ -91,6 +91,7 @@ class MissionConf:
     entry: EntryConf = field(default_factory=EntryConf)
     exit: ExitConf = field(default_factory=ExitConf)
     capture_radius_m: float = Scenario.capture_radius_m
+    no_fly_margin_m: float = Scenario.no_fly_margin_m  # planned paths keep this off zones [m]
     # null = derived from the budget: 2 x (level-flight endurance, or T_f) / step + 10
     max_steps: Optional[int] = Scenario.max_steps
 
@@ -128,7 +129,9 @@ class PlannerConf:
     its keys are the top-level ones)."""
 
     kind: str = MISSING
-    sweep_angle_deg: Optional[float] = _S.sweep_angle_deg
+    sweep_angle_deg: Optional[float] = _S.sweep_angle_deg  # null = the best under the budget
+    side_overlap_pct: float = _S.side_overlap_pct  # footprint overlap of neighbouring lanes [%]
+    min_lane_m: float = _S.min_lane_m  # shorter lane pieces are not flown [m]
     guidance_s: float = _S.guidance_s
     energy_margin: float = _S.energy_margin
 
@@ -244,6 +247,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         entry=entry,
         exit_xy=exit_xy,
         capture_radius_m=_finite(m["capture_radius_m"], "mission.capture_radius_m"),
+        no_fly_margin_m=_finite(m["no_fly_margin_m"], "mission.no_fly_margin_m"),
         max_steps=max_steps,
     )
 

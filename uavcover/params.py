@@ -333,6 +333,11 @@ def _choice(value: str, name: str, allowed: tuple[str, ...]) -> None:
     _require(value in allowed, name, "one of " + ", ".join(allowed), value)
 
 
+NO_FLY_MARGIN_M = 15.0
+"""How far every planned path keeps off the no-fly zones [m] (``mission.no_fly_margin_m``):
+room for the follower's and the 6-DOF's tracking error, so that the flown path stays out.
+Chosen by measurement (docs/reproduction.md, parameter table)."""
+
 STEP_LIMIT_SLACK = 10
 """Steps added to the derived ``Scenario.step_limit`` (for a budget of only a few steps)."""
 
@@ -352,11 +357,18 @@ class Scenario:
     entry: Pose = Pose(10.0, 10.0, math.radians(45.0))
     exit_xy: tuple[float, float] = (10.0, 10.0 + PAPER_SQUARE_SIDE_M)
     capture_radius_m: float = 50.0
+    no_fly_margin_m: float = NO_FLY_MARGIN_M
     max_steps: int | None = None  # None: derived from the budget (``step_limit``)
 
     def __post_init__(self) -> None:
         _require(
             self.capture_radius_m > 0, "mission.capture_radius_m", "> 0 [m]", self.capture_radius_m
+        )
+        _require(
+            math.isfinite(self.no_fly_margin_m) and self.no_fly_margin_m >= 0,
+            "mission.no_fly_margin_m",
+            ">= 0 [m]",
+            self.no_fly_margin_m,
         )
         if self.max_steps is not None:
             _require(

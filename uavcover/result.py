@@ -10,8 +10,17 @@ import pandas as pd
 from shapely.geometry.base import BaseGeometry
 
 from . import tracking
+from .airspace import Airspace
 from .coverage import sweep
 from .params import Scenario
+
+
+def _clearance(scenario: Scenario, x: np.ndarray, y: np.ndarray) -> float | None:
+    """The flown path's closest approach to the no-fly zones over every sample (negative:
+    the depth of its deepest point inside one) [m]; None without zones."""
+    airspace = Airspace.build(scenario)
+    return None if airspace.empty else airspace.clearance_m(x, y)
+
 
 NORMAL_ENDS = ("exit", "energy", "time")
 """The ends a mission is meant to have: at the exit, or with its budget spent. Any other
@@ -152,6 +161,8 @@ class MissionResult:
             "optimizer": rhc.optimizer,
             "exit_reserve": rhc.exit_reserve,
             "no_fly_violation_m": self.no_fly_violation_m,
+            "no_fly_clearance_m": _clearance(sc, x, y),
+            "no_fly_margin_m": sc.no_fly_margin_m,
             "planner": st.planner,
             "wall_time_s": self.wall_time_s,
         }

@@ -1,6 +1,7 @@
-# Lawnmower lanes spaced by the footprint width, Dubins turns at the minimum turn radius,
-# as many lanes as the budget allows with the leg to the exit (uavcover/planners/
-# boustrophedon.py). Its settings (planners.survey.SurveySettings): sweep_angle_deg (null =
-# the direction with the fewest lanes), guidance_s, energy_margin.
+# Lawnmower lanes in cells, each flown back and forth, the cells ordered from the entry to
+# the exit, as much as the budget pays for (uavcover/planners/boustrophedon.py, lanes.py).
+# Its settings (planners.survey.SurveySettings): sweep_angle_deg (null = the direction that
+# covers the most under the budget), side_overlap_pct [%], min_lane_m [m], guidance_s [s],
+# energy_margin [-].
 kind: boustrophedon
 sweep_angle_deg: null

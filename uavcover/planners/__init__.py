@@ -3,7 +3,8 @@
 - :mod:`.base`: ``Decision``, the ``StepPlanner`` protocol and ``PlannerSpec``;
 - :mod:`.rhc`: the paper's receding horizon;
 - :mod:`.survey` (settings, reference path, budget, leg assembly) and :mod:`.follower`
-  (L1 guidance): what the survey patterns share; :mod:`.boustrophedon`, :mod:`.spiral`;
+  (the tracking follower): what the survey patterns share; :mod:`.lanes` (the boustrophedon's
+  layout), :mod:`.boustrophedon`, :mod:`.spiral`;
 - :mod:`.registry`: name -> planner, ``make_planner``.
 
 Planners depend only on the core modules (params, coverage, airspace, dubins, energy,

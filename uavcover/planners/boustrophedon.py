@@ -1,13 +1,17 @@
 """The boustrophedon (lawnmower) survey, ``planner=boustrophedon``.
 
-Lanes spaced by the footprint width 2 r across the lane direction (``planner.sweep_angle_deg``,
-or the one with the fewest lanes), joined into one path under the budget and followed with
-L1 guidance (:mod:`.survey`, :mod:`.follower`).
+Lanes spaced by the footprint width less the side overlap (``planner.side_overlap_pct``),
+grouped into cells that are each flown back and forth, the cells ordered from the entry to
+the exit, and as much of it as the budget pays for (:mod:`.lanes`). The lane direction is
+``planner.sweep_angle_deg`` or, by default, the one whose layout covers the most under the
+budget from this entry to this exit. The chosen layout is sampled with connections that keep
+the no-fly margin (:mod:`.survey`) and followed by the tracking follower (:mod:`.follower`).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import shapely
@@ -16,7 +20,22 @@ from shapely.geometry.base import BaseGeometry
 
 from .base import PlannerSpec
 from .follower import SurveyPlanner
-from .survey import SAMPLE_M, PatternBuilder, SurveySettings
+from .lanes import Layout, Leg, Prices, Tour, covered_m2, fit, lane_cells, layout_cost
+from .survey import SAMPLE_M, PatternBuilder, RefPath, SurveySettings
+
+COARSE_STEP_DEG = 15
+"""Lane directions tried first, every this many degrees (plus the area's hull edges and the
+direction with the fewest lanes); the best two are then refined +-5 deg around."""
+
+REFITS = 6
+"""Times a layout is refitted when its sampled path's cost (routed connections, turns, the
+leg home) misses the budget by more than ``FIT_TOLERANCE``."""
+
+FIT_TOLERANCE = 0.004
+"""How far below the budget's limit a fitted path may end [-]."""
+
+FINALISTS = 3
+"""Lane directions whose layouts are sampled and fitted for real (the best estimates)."""
 
 
 def sweep_angle(area: BaseGeometry) -> float:
@@ -30,49 +49,128 @@ def sweep_angle(area: BaseGeometry) -> float:
     return best
 
 
-def boustrophedon_legs(area: BaseGeometry, radius_m: float, angle_rad: float, start_xy=None):
-    """Lanes spaced by the footprint width 2 r, the outer ones r inside the area, each lane
-    stopping r short of the boundary (the camera still sees up to it). Each leg carries its
-    lane's index, counted from the side nearest ``start_xy``."""
-    deg = math.degrees(angle_rad)
-    rot = affinity.rotate(area, -deg, origin=(0, 0))
-    minx, miny, maxx, maxy = rot.bounds
-    height = maxy - miny
-    n = max(1, math.ceil((height - 2 * radius_m) / (2 * radius_m) + 1 - 1e-9))
-    ys = [miny + radius_m + 2 * radius_m * i for i in range(n)]
-    ys = [min(y, maxy - radius_m) for y in ys] if height > 2 * radius_m else [0.5 * (miny + maxy)]
-    if start_xy is not None:
-        sy = affinity.rotate(shapely.Point(start_xy), -deg, origin=(0, 0)).y
-        if abs(sy - ys[-1]) < abs(sy - ys[0]):
-            ys = ys[::-1]
-    legs = []
-    for lane, y in enumerate(ys):
-        line = shapely.LineString([(minx - 1, y), (maxx + 1, y)])
-        cut = rot.intersection(line)
-        pieces = [g for g in getattr(cut, "geoms", [cut]) if g.geom_type == "LineString"]
-        for piece in sorted(pieces, key=lambda g: g.bounds[0]):
-            x0, x1 = piece.bounds[0] + radius_m, piece.bounds[2] - radius_m
-            if x1 - x0 < 1.0:
-                x0 = x1 = 0.5 * (piece.bounds[0] + piece.bounds[2])
-                x1 = x0 + 1.0
-            xs = np.linspace(x0, x1, max(2, int(math.ceil((x1 - x0) / SAMPLE_M)) + 1))
-            seg = shapely.LineString(np.column_stack([xs, np.full_like(xs, y)]))
-            back = np.asarray(affinity.rotate(seg, deg, origin=(0, 0)).coords)
-            legs.append((back[:, 0], back[:, 1], lane))
-    return legs
+def candidate_angles(area: BaseGeometry) -> list[float]:
+    """Directions worth a layout [deg in 0..180): a coarse fan, the directions of the area's
+    convex hull edges (lanes along a field's straight sides) and the fewest-lanes one."""
+    degs = set(range(0, 180, COARSE_STEP_DEG))
+    hull = shapely.get_coordinates(area.convex_hull.exterior)
+    d = np.diff(hull, axis=0)
+    lengths = np.hypot(d[:, 0], d[:, 1])
+    for i in np.argsort(lengths)[::-1][:4]:
+        degs.add(round(math.degrees(math.atan2(d[i, 1], d[i, 0])) % 180.0, 1))
+    degs.add(round(math.degrees(sweep_angle(area)) % 180.0, 1))
+    return sorted(degs)
 
 
 class BoustrophedonPlanner(SurveyPlanner):
-    """Lawnmower lanes from the side nearest the entry, flown one after another."""
+    """Lawnmower lanes in cells, ordered from the entry to the exit, fitted to the budget."""
 
-    def legs(self, area: BaseGeometry, builder: PatternBuilder) -> list:
-        deg = self.settings.sweep_angle_deg
-        angle = math.radians(deg) if deg is not None else sweep_angle(area)
-        self.sweep_angle_rad = angle
-        e = self.scenario.entry
-        return boustrophedon_legs(area, self.scenario.sensor.radius_m, angle, (e.x_m, e.y_m))
+    def plan(self, area: BaseGeometry, builder: PatternBuilder):
+        """The reference path of the best layout (no legs left for later)."""
+        sc = self.scenario
+        r = sc.sensor.radius_m
+        spacing = self.settings.spacing_m(r)
+        straight, turning = builder.budget.per_metre()
+        prices = Prices(straight, turning, builder.radius_m)
+        e = sc.entry
+        entry = (e.x_m, e.y_m, e.psi_rad)
+        airspace = builder.airspace
+        region = self.coverage.region
+        limit = builder.budget.limit
+
+        def estimate(layout: Layout) -> float:
+            return layout_cost(layout, entry, sc.exit_xy, prices, airspace)
+
+        def layout_at(deg: float, limit: float) -> tuple[float, Layout] | None:
+            cells = lane_cells(area, math.radians(deg), r, spacing, self.settings.min_lane_m)
+            if not cells:
+                return None
+            order, options = Tour(cells, entry, sc.exit_xy, prices, airspace).best()
+            full = Layout([cells[i] for i in order], options)
+            chosen = fit(full, limit, estimate, region, r)
+            return covered_m2(chosen.legs(), r, region), chosen
+
+        if self.settings.sweep_angle_deg is not None:
+            tried = {self.settings.sweep_angle_deg: layout_at(self.settings.sweep_angle_deg, limit)}
+        else:
+            tried = {d: layout_at(d, limit) for d in candidate_angles(area)}
+            ranked = sorted(((v[0], d) for d, v in tried.items() if v is not None), reverse=True)
+            for d in sorted({(d + k) % 180.0 for _, d in ranked[:2] for k in (-5, 5)}):
+                if d not in tried:
+                    tried[d] = layout_at(d, limit)
+        options = [(v[0], d) for d, v in tried.items() if v is not None]
+        if not options:
+            return builder.finish([], entry, 0), []
+        ranked = sorted(options, reverse=True)[:FINALISTS]
+        best = None
+        for _, deg in ranked:  # the finalists sampled and fitted to the budget for real
+            path, layout = self._fitted(tried[deg][1], builder, entry, estimate)
+            seen = _path_coverage(path, r, region)
+            if best is None or seen > best[0] + 1e-6:
+                best = (seen, deg, path)
+        _, deg, path = best
+        self.sweep_angle_rad = math.radians(deg)
+        return path, []
+
+    def _fitted(self, layout: Layout, builder: PatternBuilder, entry, estimate):
+        """The layout refitted until its sampled path (with its routed connections and leg
+        home) costs what the budget allows, to within ``FIT_TOLERANCE``."""
+        budget = builder.budget
+        region, r = self.coverage.region, self.scenario.sensor.radius_m
+        full = replace(layout, shortened_m=0.0, cut=None, cut_fraction=1.0)
+        path = self._sample(layout, builder, entry)
+        target = budget.limit
+        best = None
+        for _ in range(REFITS):
+            spent = budget.cost(path.x, path.y, path.omega)
+            if spent <= budget.limit and (best is None or spent > best[0]):
+                best = (spent, path, layout)
+            if budget.limit * (1 - FIT_TOLERANCE) <= spent <= budget.limit:
+                break
+            if layout == full and spent <= budget.limit:
+                break  # everything fits
+            target += budget.limit * (1 - 0.5 * FIT_TOLERANCE) - spent
+            layout = fit(full, target, estimate, region, r)
+            path = self._sample(layout, builder, entry)
+        else:
+            spent = budget.cost(path.x, path.y, path.omega)
+            if spent <= budget.limit and (best is None or spent > best[0]):
+                best = (spent, path, layout)
+        if best is None:  # nothing fitted: the shortest flight there is, legs and all cut
+            layout = replace(full, cut=0)
+            return self._sample(layout, builder, entry), layout
+        return best[1], best[2]
+
+    def _sample(self, layout: Layout, builder: PatternBuilder, entry) -> RefPath:
+        """The layout's legs joined by connections that keep the no-fly margin; a leg no
+        such connection reaches is left out."""
+        parts: list[tuple] = []
+        pose = entry
+        n = 0
+        for leg in layout.legs():
+            conn = builder.connect(pose, leg.start)
+            if conn is None:
+                continue
+            parts += [conn, _straight(leg, builder.speed)]
+            pose = leg.end
+            n += 1
+        return builder.finish(parts, pose, n)
+
+
+def _path_coverage(path: RefPath, radius_m: float, region: BaseGeometry) -> float:
+    """Area of the region the reference path's footprint covers [m^2]."""
+    line = shapely.LineString(np.column_stack([path.x, path.y])).simplify(0.5)
+    return float(shapely.intersection(shapely.buffer(line, radius_m, quad_segs=8), region).area)
+
+
+def _straight(leg: Leg, speed: float):
+    """A leg's samples every ``SAMPLE_M``: x, y, psi, omega (0)."""
+    k = max(2, int(math.ceil(leg.length_m / SAMPLE_M)) + 1)
+    x = np.linspace(leg.x0, leg.x1, k)
+    y = np.linspace(leg.y0, leg.y1, k)
+    return x, y, np.full(k, leg.heading), np.zeros(k)
 
 
 PLANNER = PlannerSpec("boustrophedon", BoustrophedonPlanner, SurveySettings)
 
-__all__ = ["BoustrophedonPlanner", "boustrophedon_legs", "sweep_angle"]
+__all__ = ["BoustrophedonPlanner", "candidate_angles", "sweep_angle"]

@@ -1,9 +1,10 @@
-"""The L1 path follower every survey pattern flies with (Park, Deyst & How 2004).
+"""The path follower every survey pattern flies with: the path's own turn rate fed forward,
+plus a correction of the cross-track and heading errors (``SurveyPlanner._track``).
 
-A ``SurveyPlanner`` builds its reference path once (``survey.PatternBuilder`` over the legs
-of its pattern, ``legs``), then each step steers towards a point ``lookahead_m`` ahead on
-it; near the end of its last leg, with budget to spare, it plans more of the unflown legs
-from where it is with the energy it really has.
+A ``SurveyPlanner`` builds its reference path once (``plan``: by default
+``survey.PatternBuilder.assemble`` over the legs of its pattern, ``legs``), then each step
+commands the turn rate that tracks it; near the end of its last leg, with budget to spare,
+it plans more of the unflown legs from where it is with the energy it really has.
 """
 
 from __future__ import annotations
@@ -13,18 +14,32 @@ import math
 import numpy as np
 from shapely.geometry.base import BaseGeometry
 
-from ..airspace import build_no_fly
+from ..airspace import Airspace
 from ..coverage import CoverageMap
 from ..kinematics import TurnModel
 from ..objective import Outcome
-from ..params import Pose, Scenario
+from ..params import G_M_S2, ParameterError, Pose, Scenario
 from .base import Decision
-from .survey import SAMPLE_M, PatternBuilder, SurveySettings, allowed_area
+from .survey import HOLE_FILL_FRACTION, SAMPLE_M, PatternBuilder, SurveySettings, allowed_area
+
+TRACK_OMEGA_N = 0.25
+"""Natural frequency of the follower's error dynamics [rad/s]: slow against the 0.5 s
+guidance step (the command is held over it) and fast against a lane (about 50 s long)."""
+
+TRACK_ZETA = 0.8
+"""Damping ratio of the follower's error dynamics [-]."""
 
 
 class SurveyPlanner:
-    """Follows a survey pattern's reference path with L1 guidance; a pattern is a subclass
+    """Follows a survey pattern's reference path; a pattern is a subclass
     that lays out the legs (``legs``)."""
+
+    TURN_ROOM = True
+    """Whether legs end a turn radius (besides the margin) off the zones: lanes turn at
+    their ends; rings, rounded to the turn radius, need no more than the margin."""
+
+    FILL_FRACTION = HOLE_FILL_FRACTION
+    """The region's holes smaller than this fraction of it are flown over (``allowed_area``)."""
 
     def __init__(
         self, scenario: Scenario, coverage: CoverageMap, turn_model: TurnModel | None = None
@@ -39,16 +54,27 @@ class SurveyPlanner:
         self.dt = s.dt_s
         self.speed = scenario.vehicle.speed_m_s
         self.bound = scenario.omega_bound_rad_s
-        no_fly = build_no_fly(scenario)
-        builder = PatternBuilder(scenario, coverage.region, no_fly, own.energy_margin)
-        area = allowed_area(coverage.region, no_fly, builder.radius_m)
-        legs = self.legs(area, builder)
+        airspace = Airspace.build(scenario)
+        builder = PatternBuilder(scenario, coverage.region, airspace, own.energy_margin)
+        turn_room = builder.radius_m if self.TURN_ROOM else 0.0
+        area = allowed_area(coverage.region, airspace, turn_room, self.FILL_FRACTION)
+        if area.is_empty:
+            raise ParameterError(
+                f"region: no part of it lies {airspace.margin_m + builder.radius_m:.0f} m "
+                "(mission.no_fly_margin_m plus a turn radius) off the no-fly zones, so no "
+                "survey leg fits; allowed: a region with room between its zones"
+            )
         self.builder = builder
-        self.path, self.unused = builder.assemble(legs)
+        self.path, self.unused = self.plan(area, builder)
         self._flown: list[np.ndarray] = []  # reference paths already left behind
         self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0
+
+    def plan(self, area: BaseGeometry, builder: PatternBuilder):
+        """The reference path and the legs left for later (``PatternBuilder.assemble`` over
+        the pattern's ``legs``)."""
+        return builder.assemble(self.legs(area, builder))
 
     def legs(self, area: BaseGeometry, builder: PatternBuilder) -> list:
         """The pattern's candidate legs in ``area`` (where legs may lie): (x, y, key) each,
@@ -85,8 +111,28 @@ class SurveyPlanner:
         self.path, self.unused, self._s, self._i = path, unused, path.s, 0
         return True
 
+    def _track(self, state: Pose) -> float:
+        """The path's own turn rate over the next step plus a correction of the cross-track
+        and heading errors: e_y' = v sin e_psi, e_psi' = w - w_path closed with natural
+        frequency ``TRACK_OMEGA_N`` and damping ``TRACK_ZETA`` [rad/s]."""
+        p, i = self.path, self._i
+        # the rate the path turns at over the step the command is held, led by half the
+        # time the turn model takes to roll into a turn at the bound
+        bank = math.atan(self.bound * self.speed / G_M_S2)
+        lead = int(0.5 * self.turn.roll_time_s(0.0, bank) * self.speed / SAMPLE_M)
+        n = max(2, int(self.speed * self.step_s / SAMPLE_M))
+        ahead = slice(min(i + lead, len(p.x) - 1), min(len(p.x), i + lead + n))
+        w_path = float(np.mean(p.omega[ahead]))
+        k = min(i, len(p.x) - 2)
+        hx, hy = p.x[k + 1] - p.x[k], p.y[k + 1] - p.y[k]
+        h = math.atan2(hy, hx)
+        e_y = -(state.x_m - p.x[k]) * math.sin(h) + (state.y_m - p.y[k]) * math.cos(h)
+        e_psi = math.atan2(math.sin(state.psi_rad - h), math.cos(state.psi_rad - h))
+        wn, zeta = TRACK_OMEGA_N, TRACK_ZETA
+        return w_path - 2 * zeta * wn * e_psi - wn**2 / self.speed * e_y
+
     def decide(self, state: Pose, energy_j: float, time_s: float) -> Decision:
-        """The L1 guidance command towards a point ``lookahead_m`` ahead on the path."""
+        """The tracking command along the reference path (``_track``)."""
         to_exit_leg = self._s[max(self.path.exit_start - 1, 0)] - self._s[self._i]
         if to_exit_leg <= 2 * self.lookahead_m:  # still on the last leg, heading along it
             self._extend(state, energy_j, time_s)
@@ -95,18 +141,15 @@ class SurveyPlanner:
         j = slice(self._i, min(len(p.x), self._i + window))
         d = np.hypot(p.x[j] - state.x_m, p.y[j] - state.y_m)
         self._i = self._i + int(np.argmin(d))
-        target_s = self._s[self._i] + self.lookahead_m
-        k = int(np.searchsorted(self._s, target_s))
-        if k >= len(p.x):
+        if self._i >= len(p.x) - 2:  # past the end of the path: straight for the exit
             tx, ty = self.scenario.exit_xy
+            eta = math.atan2(ty - state.y_m, tx - state.x_m) - state.psi_rad
+            eta = math.atan2(math.sin(eta), math.cos(eta))
+            dist = max(math.hypot(tx - state.x_m, ty - state.y_m), 1.0)
+            omega = 2 * self.speed * math.sin(eta) / dist
         else:
-            tx, ty = p.x[k], p.y[k]
-        eta = math.atan2(ty - state.y_m, tx - state.x_m) - state.psi_rad
-        eta = math.atan2(math.sin(eta), math.cos(eta))
-        dist = max(math.hypot(tx - state.x_m, ty - state.y_m), 1e-6)
-        omega = float(
-            np.clip(2 * self.speed * math.sin(eta) / max(dist, 1.0), -self.bound, self.bound)
-        )
+            omega = self._track(state)
+        omega = float(np.clip(omega, -self.bound, self.bound))
         homing = self._i >= p.exit_start
         steps = int(round(self.step_s / self.dt))
         x, y, psi, _ = self.turn.propagate(

@@ -22,6 +22,7 @@ import shapely
 from shapely.geometry.base import BaseGeometry
 
 from .. import dubins
+from ..airspace import Airspace
 from ..energy import PowerModel
 from ..kinematics import load_factor
 from ..params import ParameterError, Scenario, finite, optional_finite
@@ -34,7 +35,12 @@ class SurveySettings:
     Attributes
     ----------
     sweep_angle_deg : lane direction of the boustrophedon, from the x axis [deg]; None
-        picks the one with the fewest lanes (spiral ignores it).
+        chooses it: the direction whose layout covers the most under the budget from this
+        entry to this exit (spiral ignores it).
+    side_overlap_pct : how much neighbouring lanes' (or rings') footprints overlap, in per
+        cent of the footprint width 2 r: the spacing is 2 r (1 - side_overlap_pct / 100) [%].
+    min_lane_m : a lane piece shorter than this across the field is not flown (its
+        neighbours' footprints cover most of it) [m] (spiral ignores it).
     guidance_s : how often the follower updates its turn-rate command: the step [s].
     energy_margin : fraction of the battery a pattern keeps in reserve for tracking [-].
     """
@@ -42,25 +48,39 @@ class SurveySettings:
     STEP_KEY: ClassVar[str] = "planner.guidance_s"
 
     sweep_angle_deg: float | None = None
+    side_overlap_pct: float = 2.0
+    min_lane_m: float = 50.0
     guidance_s: float = 0.5
-    energy_margin: float = 0.03
+    energy_margin: float = 0.02
 
     def __post_init__(self) -> None:
         if not self.guidance_s > 0:
             raise ParameterError(f"planner.guidance_s={self.guidance_s!r}: must be > 0 [s]")
         if not 0 <= self.energy_margin < 1:
             raise ParameterError(f"planner.energy_margin={self.energy_margin!r}: must be in [0, 1)")
+        if not 0 <= self.side_overlap_pct <= 50:
+            raise ParameterError(
+                f"planner.side_overlap_pct={self.side_overlap_pct!r}: must be in [0, 50] [%]"
+            )
+        if not self.min_lane_m >= 0:
+            raise ParameterError(f"planner.min_lane_m={self.min_lane_m!r}: must be >= 0 [m]")
 
     @property
     def step_s(self) -> float:
         """The follower's step: ``guidance_s`` [s]."""
         return self.guidance_s
 
+    def spacing_m(self, radius_m: float) -> float:
+        """Distance between neighbouring lanes or rings for a footprint of radius r [m]."""
+        return 2.0 * radius_m * (1.0 - self.side_overlap_pct / 100.0)
+
     @classmethod
     def from_conf(cls, node: dict) -> SurveySettings:
         """From the ``planner`` group's keys, checked."""
         return cls(
             sweep_angle_deg=optional_finite(node["sweep_angle_deg"], "planner.sweep_angle_deg"),
+            side_overlap_pct=finite(node["side_overlap_pct"], "planner.side_overlap_pct"),
+            min_lane_m=finite(node["min_lane_m"], "planner.min_lane_m"),
             guidance_s=finite(node["guidance_s"], "planner.guidance_s"),
             energy_margin=finite(node["energy_margin"], "planner.energy_margin"),
         )
@@ -114,6 +134,14 @@ class Budget:
             total = min(total, scenario.battery.usable_energy_j / self.power.power_w(1.0))
         self.limit = total * (1.0 - energy_margin)
 
+    def per_metre(self) -> tuple[float, float]:
+        """What a metre of straight flight and of a turn at the bound cost [J/m or s/m]."""
+        if not self.energy:
+            return 1.0 / self.speed, 1.0 / self.speed
+        level = float(self.power.power_w(1.0))
+        turn = float(self.power.power_w(load_factor(self.bound, self.speed)))
+        return level / self.speed, turn / self.speed
+
     def cost(self, x, y, omega) -> float:
         ds = np.hypot(np.diff(x), np.diff(y))
         if not self.energy:
@@ -125,110 +153,104 @@ class Budget:
 
 
 class PatternBuilder:
-    """Builds the reference path of a pattern from a list of candidate legs."""
+    """Builds the reference path of a pattern: Dubins connections that keep the no-fly
+    margin, legs joined under the budget, the leg home."""
 
     def __init__(
         self,
         scenario: Scenario,
         region: BaseGeometry,
-        no_fly: BaseGeometry,
+        airspace: Airspace,
         energy_margin: float = 0.03,
     ) -> None:
         self.scenario = scenario
         self.speed = scenario.vehicle.speed_m_s
         self.radius_m = self.speed / scenario.omega_bound_rad_s  # tightest allowed turn
         self.region = region
-        self.no_fly = None if no_fly.is_empty else no_fly
-        if self.no_fly is not None:
-            # connections keep a quarter turn radius off the zones (room for tracking error);
-            # routes around them run on the corners of the zones grown by 0.6 turn radius
-            self.keep_out = no_fly.buffer(0.25 * self.radius_m)
-            shapely.prepare(self.keep_out)
-            grown = no_fly.buffer(0.6 * self.radius_m, join_style="mitre").simplify(1.0)
-            self.corners = shapely.get_coordinates(grown.boundary)
+        self.airspace = airspace
         self.budget = Budget(scenario, energy_margin)
         ex, ey = scenario.exit_xy
         self.exit = (ex, ey)
 
     # -- connections -------------------------------------------------------------------------
     def _clear(self, x, y) -> bool:
-        if self.no_fly is None:
-            return True
-        return not shapely.intersects(self.keep_out, shapely.LineString(np.column_stack([x, y])))
+        return self.airspace.clear(x, y)
 
-    def route(self, a, b) -> np.ndarray | None:
-        """Shortest polyline from ``a`` to ``b`` around the no-fly zones (visibility graph)."""
-        from scipy.sparse.csgraph import dijkstra
-
-        nodes = np.vstack([a, b, self.corners])
-        n = len(nodes)
-        segs = shapely.linestrings(
-            np.stack([np.repeat(nodes, n, axis=0), np.tile(nodes, (n, 1))], axis=1)
+    def _sampled(self, path: dubins.DubinsPath):
+        """A Dubins path's samples with the turn rate of each: x, y, psi, omega."""
+        x, y, p = dubins.sample(path, step_m=SAMPLE_M)
+        sign = {"L": 1.0, "R": -1.0, "S": 0.0}
+        w = np.concatenate(
+            [
+                np.full(
+                    max(1, math.ceil(seg.length_m / SAMPLE_M)),
+                    sign[seg.kind] * self.speed / self.radius_m,
+                )
+                for seg in path.segments
+                if seg.length_m > 0
+            ]
+            + [[0.0]]
         )
-        free = ~shapely.intersects(self.keep_out, segs)
-        length = np.hypot(*(np.repeat(nodes, n, axis=0) - np.tile(nodes, (n, 1))).T)
-        graph = np.where(free & (length > 0), length, 0.0).reshape(n, n)
-        dist, pred = dijkstra(graph, indices=0, return_predecessors=True)
-        if not np.isfinite(dist[1]):
-            return None
-        order, k = [1], 1
-        while k != 0:
-            k = pred[k]
-            order.append(k)
-        return nodes[order[::-1]]
+        w = w[: len(x)] if len(w) >= len(x) else np.pad(w, (0, len(x) - len(w)))
+        return x, y, p, w
 
-    def connect(self, start, goal):
-        """The shortest Dubins path from ``start`` to ``goal`` clear of no-fly zones, sampled;
-        if every word crosses one, the shortest route around them (the follower rounds its
-        corners)."""
-        leg = self._dubins(start, goal)
-        if leg is not None or self.no_fly is None:
+    def connect(self, start, goal, capture_m: float | None = None):
+        """The shortest Dubins path from ``start`` to ``goal`` that keeps the no-fly margin,
+        sampled (x, y, psi, omega); if every word enters the keep-out, Dubins paths through
+        the nodes of the shortest route round the zones (each node passed along the
+        route's bisector); None if that too enters it. With ``capture_m`` the path ends
+        where it comes within that distance of the goal (and only that much must be clear)."""
+        leg = self._dubins(start, goal, capture_m)
+        if leg is not None or self.airspace.empty:
             return leg
-        pts = self.route(start[:2], goal[:2])
+        return self._routed(start, goal, capture_m)
+
+    def _routed(self, start, goal, capture_m: float | None = None):
+        pts = self.airspace.route(start[:2], goal[:2])
         if pts is None:
             return None
-        line = shapely.LineString(pts)
-        k = max(2, int(math.ceil(line.length / SAMPLE_M)) + 1)
-        xy = shapely.get_coordinates(
-            shapely.line_interpolate_point(line, np.linspace(0, line.length, k))
-        )
-        psi = _headings(xy[:, 0], xy[:, 1])
-        return xy[:, 0], xy[:, 1], psi, _polyline_omega(xy[:, 0], xy[:, 1], psi, self.speed)
+        poses = [tuple(start)]
+        for i in range(1, len(pts) - 1):
+            d_in, d_out = pts[i] - pts[i - 1], pts[i + 1] - pts[i]
+            u = d_in / max(np.hypot(*d_in), 1e-9) + d_out / max(np.hypot(*d_out), 1e-9)
+            poses.append((float(pts[i][0]), float(pts[i][1]), math.atan2(u[1], u[0])))
+        if len(goal) < 3:  # a free arrival heading: along the route's last segment
+            d = pts[-1] - pts[-2]
+            goal = (float(goal[0]), float(goal[1]), math.atan2(d[1], d[0]))
+        poses.append(tuple(goal))
+        pieces = []
+        for i, (p0, p1) in enumerate(zip(poses[:-1], poses[1:], strict=True)):
+            piece = self._dubins(p0, p1, capture_m if i == len(poses) - 2 else None, goal[:2])
+            if piece is None:
+                return None
+            pieces.append(piece if not pieces else tuple(a[1:] for a in piece))
+        return tuple(np.concatenate([p[i] for p in pieces]) for i in range(4))
 
-    def _dubins(self, start, goal):
+    def _dubins(self, start, goal, capture_m: float | None = None, target=None):
+        tx, ty = (goal[0], goal[1]) if target is None else target
         for path in dubins.all_paths(start, goal, self.radius_m):
-            x, y, p = dubins.sample(path, step_m=SAMPLE_M)
-            if self._clear(x, y):
-                sign = {"L": 1.0, "R": -1.0, "S": 0.0}
-                w = np.concatenate(
-                    [
-                        np.full(
-                            max(1, math.ceil(seg.length_m / SAMPLE_M)),
-                            sign[seg.kind] * self.speed / self.radius_m,
-                        )
-                        for seg in path.segments
-                        if seg.length_m > 0
-                    ]
-                    + [[0.0]]
-                )
-                w = w[: len(x)] if len(w) >= len(x) else np.pad(w, (0, len(x) - len(w)))
-                return x, y, p, w
+            leg = self._sampled(path)
+            if capture_m is not None:
+                d = np.hypot(leg[0] - tx, leg[1] - ty)
+                inside = np.flatnonzero(d <= capture_m)
+                cut = int(inside[0]) + 1 if inside.size else len(d)
+                leg = tuple(a[: max(cut, 2)] for a in leg)
+            if self._clear(leg[0], leg[1]):
+                return leg
         return None
 
     def exit_leg(self, pose):
-        """The shortest clear leg from ``pose`` to the exit over 16 arrival headings, cut where
-        it enters the capture radius (the mission ends there, so the budget stops there too)."""
+        """The shortest clear leg from ``pose`` to the exit over 16 arrival headings (or round
+        the zones), cut where it enters the capture radius (the mission ends there, so the
+        budget stops there too)."""
         best = None
+        capture = self.scenario.capture_radius_m
         for h in np.linspace(0, 2 * math.pi, 16, endpoint=False):
-            leg = self.connect(pose, (*self.exit, h))
-            if leg is None:
-                continue
-            d = np.hypot(leg[0] - self.exit[0], leg[1] - self.exit[1])
-            inside = np.flatnonzero(d <= self.scenario.capture_radius_m)
-            cut = int(inside[0]) + 1 if inside.size else len(d)
-            leg = tuple(a[: max(cut, 2)] for a in leg)
-            if best is None or len(leg[0]) < len(best[0]):
+            leg = self._dubins(pose, (*self.exit, h), capture)
+            if leg is not None and (best is None or len(leg[0]) < len(best[0])):
                 best = leg
+        if best is None and not self.airspace.empty:
+            best = self._routed(pose, self.exit, capture)
         return best
 
     # -- assembly ----------------------------------------------------------------------------
@@ -246,15 +268,18 @@ class PatternBuilder:
         n_legs = 0
         while remaining:
             choice = self._next_leg(pose, remaining)
-            if choice is None:
-                break
+            if choice is None:  # no leg of this key is reachable from here: the next key
+                first = min(leg[2] for leg in remaining)
+                remaining = [leg for leg in remaining if leg[2] != first]
+                continue
             idx, conn, (lx, ly, _) = choice
             lp = _headings(lx, ly)
             lw = _polyline_omega(lx, ly, lp, self.speed)
             c_cost = self.budget.cost(conn[0], conn[1], conn[3])
             full = self._fits(spent + c_cost, lx, ly, lp, lw, len(lx))
-            if full is None:
-                break
+            if full is None:  # too far to start and still get home: try the others
+                remaining.pop(idx)
+                continue
             keep = full
             parts += [conn, (lx[:keep], ly[:keep], lp[:keep], lw[:keep])]
             spent += c_cost + self.budget.cost(lx[:keep], ly[:keep], lw[:keep])
@@ -264,14 +289,14 @@ class PatternBuilder:
             if keep < len(lx):
                 remaining.append((lx[keep - 1 :], ly[keep - 1 :], key))  # the rest, for later
                 break
+        return self.finish(parts, pose, n_legs), remaining
+
+    def finish(self, parts: list[tuple], pose, n_legs: int) -> RefPath:
+        """The reference path of sampled pieces (x, y, psi, omega each) ending at ``pose``,
+        closed by the leg home; ``ParameterError`` if there is no way home."""
         home = self.exit_leg(pose)
-        if home is None:  # no clear Dubins leg: head straight for the exit and let L1 steer
-            home = (
-                np.array([pose[0], self.exit[0]]),
-                np.array([pose[1], self.exit[1]]),
-                np.array([pose[2], pose[2]]),
-                np.zeros(2),
-            )
+        if home is None:
+            raise ParameterError(no_way_home(self.scenario, pose))
         body = [
             np.concatenate([p[i] for p in parts]) if parts else np.array([(*pose, 0.0)[i]])
             for i in range(4)
@@ -280,8 +305,7 @@ class PatternBuilder:
         x, y, p, w = (np.concatenate((body[i], home[i])) for i in range(4))
         keep = np.concatenate(([True], np.hypot(np.diff(x), np.diff(y)) > 1e-6))
         exit_start = int(np.count_nonzero(keep[:exit_start]))
-        path = RefPath(x[keep], y[keep], np.unwrap(p[keep]), w[keep], exit_start, n_legs)
-        return path, remaining
+        return RefPath(x[keep], y[keep], np.unwrap(p[keep]), w[keep], exit_start, n_legs)
 
     def _next_leg(self, pose, legs):
         """The leg (and direction) whose clear connection from ``pose`` is shortest."""
@@ -329,11 +353,41 @@ class PatternBuilder:
         return lo
 
 
-def allowed_area(region: BaseGeometry, no_fly: BaseGeometry, clearance_m: float):
-    """Where a pattern may lay its legs: the region less the no-fly zones grown by a turn radius."""
-    if no_fly.is_empty:
-        return region
-    return region.difference(no_fly.buffer(clearance_m))
+def no_way_home(scenario: Scenario, pose) -> str:
+    """The message of a survey that finds no way to the exit that keeps the no-fly margin."""
+    ex, ey = scenario.exit_xy
+    return (
+        f"mission.exit=({ex:g}, {ey:g}): no path from ({pose[0]:.0f}, {pose[1]:.0f}) keeps "
+        f"mission.no_fly_margin_m={scenario.no_fly_margin_m:g} m off the no-fly zones with "
+        f"turns of {scenario.vehicle.speed_m_s / scenario.omega_bound_rad_s:.0f} m radius; "
+        "allowed: an entry and exit with room to turn clear of the zones (or a smaller margin)"
+    )
+
+
+HOLE_FILL_FRACTION = 0.1
+"""Holes of the region smaller than this fraction of its area are flown over by the lanes and
+rings (they need no coverage but are no obstacle); larger ones are laid around."""
+
+
+def allowed_area(
+    region: BaseGeometry,
+    airspace: Airspace,
+    clearance_m: float,
+    fill_fraction: float = HOLE_FILL_FRACTION,
+):
+    """Where a pattern may lay its legs: the region with its holes smaller than
+    ``fill_fraction`` of its area filled (flown over), less the no-fly zones grown by the
+    margin and a turn radius (``clearance_m``), so a leg's end leaves room to turn clear."""
+    parts = []
+    for poly in getattr(region, "geoms", [region]):
+        holes = [
+            h for h in poly.interiors if shapely.Polygon(h).area >= fill_fraction * region.area
+        ]
+        parts.append(shapely.Polygon(poly.exterior, holes))
+    area = shapely.union_all(parts)
+    if not airspace.empty:
+        area = area.difference(airspace.no_fly.buffer(airspace.margin_m + clearance_m))
+    return area
 
 
 def _rotate_ring_to(leg, x, y):
