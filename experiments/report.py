@@ -340,6 +340,7 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
         )
 
     out += baselines_section(load(results, "baselines"))
+    out += fields_section(load(results, "fields"))
     out += reserve_section(load(results, "exit_reserve"))
     out += airframe_section(load(results, "airframe_power"))
     out += envelope_section(results)
@@ -421,6 +422,108 @@ def baselines_section(frame: pd.DataFrame) -> list[str]:
         f"whole path, exit leg included, before they fly; the paper's planner reserves only "
         f"a straight-line leg and ends {rhc_far.min():.0f}-{rhc_far.max():.0f} m from the "
         f"exit, worst on the L-shape, where the straight line home crosses the notch.",
+        "",
+    ]
+    return out
+
+
+FIELD_PLANNERS = ("rhc", "boustrophedon", "spiral")
+"""The planners of the field benchmark, in the order its tables list them."""
+
+
+def fields_section(frame: pd.DataFrame) -> list[str]:
+    """Beyond the paper: the three planners on the real fields, against each field's coverage
+    upper bound (``figures.fields.coverage_bound_pct``, shared with the figure)."""
+    import sys
+
+    if str(REPO) not in sys.path:  # figures/ is a folder of scripts, not an installed package
+        sys.path.insert(0, str(REPO))
+    from figures.fields import level_flight_distance_m, with_bounds
+
+    out = ["## Field benchmark", "", "![Fields](../figures/fields.png)", ""]
+    if frame.empty:
+        return out + ["(results/fields.csv missing)", ""]
+    frame = with_bounds(frame)
+    fields = sorted(set(frame["region"]))
+    planners = [p for p in FIELD_PLANNERS if p in set(frame["planner"])]
+    planners += sorted(set(frame["planner"]) - set(planners))
+    reach = sorted({round(level_flight_distance_m(r)) for _, r in frame.iterrows()})
+    clearance = (
+        frame["no_fly_clearance_m"]
+        if "no_fly_clearance_m" in frame
+        else pd.Series(np.nan, index=frame.index)
+    )
+    left_pct = 100.0 * frame["energy_left_j"] / frame["energy_budget_j"]
+    at_exit = frame["end_reason"] == "exit"
+
+    def each(column: str, spec: str = "{}", rows: pd.Series | None = None) -> str:
+        """Every value of a column (in ``rows``), formatted; '-' without any."""
+        if column not in frame:
+            return "-"
+        values = frame.loc[rows if rows is not None else frame.index, column].dropna()
+        return ", ".join(spec.format(v) for v in sorted(values.unique())) or "-"
+
+    sims = {"sixdof": "6-DOF", "kinematic": "3-DOF kinematic"}
+    sim = ", ".join(sims.get(v, v) for v in each("sim").split(", "))
+    names = " and ".join(
+        [", ".join(planners[:-1]), planners[-1]] if len(planners) > 1 else planners
+    )
+    out += [
+        f"The planners {names} each flew {len(fields)} real field boundaries from open data "
+        "(ESA Fusion Competition crop parcels, with no-fly zones, entries and exits added; "
+        f"examples/fields/README.md), on the {sim} with the paper's battery (E_total = "
+        f"{each('energy_budget_j', '{:,.1f}')} J), the {each('constraint')} constraint, "
+        f"{each('power')} power and the +-{each('omega_bound_rad_s', '{:.4f}')} rad/s bound, "
+        f"rhc at tau = {each('tau_s', '{:g}', frame['planner'] == 'rhc')} s. "
+        "A field's upper bound is the most any path the battery can fly could "
+        "cover: min(100, 100 (2 r D + pi r^2) / A), with r the camera radius, A the area to "
+        "cover and D the level-flight distance of the budget (E_total / P_level * v = "
+        + ", ".join(f"{d:,} m" for d in reach)
+        + ").",
+        "",
+        "| field | planner | coverage % | upper bound % | gap [points] | exit distance [m] "
+        "| ended at exit | battery left [% of budget] | no-fly violation [m] "
+        "| closest approach to no-fly [m] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    order = {p: k for k, p in enumerate(planners)}
+    for i in sorted(
+        frame.index, key=lambda i: (frame.at[i, "region"], order[frame.at[i, "planner"]])
+    ):
+        r = frame.loc[i]
+        near = "" if pd.isna(clearance[i]) else f"{clearance[i]:.1f}"
+        out.append(
+            f"| {r.region} | {r.planner} | {r.coverage_pct:.1f} | {r.bound_pct:.1f} | "
+            f"{r.gap_pts:.1f} | {r.exit_distance_m:.0f} | {'yes' if at_exit[i] else 'no'} | "
+            f"{left_pct[i]:.1f} | {r.no_fly_violation_m:.1f} | {near} |"
+        )
+    out += [
+        "",
+        "Per planner, over the fields (short of the bound with battery to spare: more than "
+        "5 % of the budget left and under 99 % covered):",
+        "",
+        "| planner | runs | mean coverage % | mean gap to the bound [points] | ended at the exit "
+        "(within the capture radius) | max no-fly violation [m] | short of the bound with "
+        "battery to spare |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    gaps = {}
+    for planner in planners:
+        rows = frame["planner"] == planner
+        gaps[planner] = float(frame.loc[rows, "gap_pts"].mean())
+        spare = int((rows & (left_pct > 5.0) & (frame["coverage_pct"] < 99.0)).sum())
+        out.append(
+            f"| {planner} | {int(rows.sum())} | {frame.loc[rows, 'coverage_pct'].mean():.1f} | "
+            f"{gaps[planner]:.1f} | {int((rows & at_exit).sum())}/{int(rows.sum())} | "
+            f"{frame.loc[rows, 'no_fly_violation_m'].max():.1f} | {spare} |"
+        )
+    ranked = sorted(gaps, key=gaps.get)
+    closest = ranked[0]
+    after = f" (next: {ranked[1]}, {gaps[ranked[1]]:.1f})" if len(ranked) > 1 else ""
+    out += [
+        "",
+        f"The smallest mean gap to the bound is {closest}'s: {gaps[closest]:.1f} points over "
+        f"{int((frame['planner'] == closest).sum())} fields{after}.",
         "",
     ]
     return out

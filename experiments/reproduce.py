@@ -34,10 +34,11 @@ EXPERIMENTS = (
     "fig13",
     "fig14_15",
     "baselines",
+    "fields",
     "exit_reserve",
     "airframe_power",
 )
-FIGURES = ("fig10", "fig11", "fig12", "fig13", "fig14", "fig15", "baselines")
+FIGURES = ("fig10", "fig11", "fig12", "fig13", "fig14", "fig15", "baselines", "fields")
 
 
 def run(cmd: list[str]) -> int:

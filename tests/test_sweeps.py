@@ -21,10 +21,15 @@ EXPERIMENTS = {
     "exit_reserve": 2,
     "airframe_power": 4,
     "baselines": 6,
+    "fields": 3,
 }
 """Distinct runs per tau of each experiment (with ``NARROWER``'s overrides)."""
-NARROWER = {"baselines": ["region=paper_square,field_no_fly"]}
-"""Overrides that keep an experiment's test short: two of its four regions."""
+NARROWER = {
+    "baselines": ["region=paper_square,field_no_fly"],
+    "fields": ["region=de_rye_strip"],
+}
+"""Overrides that keep an experiment's test short: two of the four baselines regions, one of
+the 13 fields (3 planners x 13 fields = 39 jobs in the full sweep)."""
 CONFIGS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
 
 TINY = ["tau=2,3", "mission.max_steps=2"]

@@ -40,8 +40,12 @@ class Outcome:
     reserve : budget needed to reach the exit from the end, P_required t_exit [J] or t_safe [s].
     exit_distance_m : distance from the end to the exit [m].
     outside_m : distance of the end outside the region, 0 inside [m].
-    no_fly_m : length of the path inside no-fly zones plus how far the end falls short of
-        the clearance it needs to turn away from them, 0 when clear [m].
+    no_fly_m : how far the candidate breaks the no-fly constraint: the length of its path
+        inside the keep-out (the zones grown by the margin) and of the better of the full
+        turns at the bound from its end, 0 when it is feasible [m].
+    arrival : while homing, the fraction of the step flown when the path reaches the
+        exit's capture circle, where the mission ends, in (0, 1]; 0 when it does not. The
+        end, budget and exit distance are then those at arrival [-].
     """
 
     new_area_m2: float
@@ -51,6 +55,7 @@ class Outcome:
     exit_distance_m: float
     outside_m: float
     no_fly_m: float = 0.0
+    arrival: float = 0.0
 
 
 AreaTerm = Callable[[Outcome, "tuple[float, float] | None"], float]
@@ -93,11 +98,19 @@ def terminal(remaining: float, reserve: float) -> float:
 
 def performance_index(area: AreaTerm) -> Callable[[Outcome, tuple[float, float] | None], float]:
     """J = A S + C, eq. (7), with the homing term while S = 0, the boundary of (6a)-(6b)
-    and no-fly zones as a hard constraint (costlier than anything else)."""
+    and no-fly zones as a hard constraint (costlier than anything else).
+
+    A candidate that arrives at the exit costs its distance from it at arrival (within the
+    capture radius) times the fraction of the step it took: the sooner the better, and less
+    than any homing candidate that does not arrive (its distance is larger), wherever its
+    step would have ended (outside the region, say, past an exit on the boundary).
+    """
 
     def j(o: Outcome, centroid: tuple[float, float] | None) -> float:
         if o.no_fly_m > 0.0:
             return NO_FLY_COST + o.no_fly_m
+        if o.arrival > 0.0:
+            return o.arrival * o.exit_distance_m
         if o.outside_m > 0.0:
             return OUTSIDE_COST + o.outside_m
         s = priority(o.remaining, o.reserve)

@@ -32,6 +32,9 @@ from .params import ParameterError
 GEOJSON_SUFFIXES = (".geojson", ".json")
 EXAMPLES_DIR = Path(__file__).resolve().parent.parent / "examples" / "regions"
 """Shipped example regions, reachable by name: ``region=l_shape``."""
+FIELDS_DIR = EXAMPLES_DIR.parent / "fields"
+"""Shipped real field boundaries (examples/fields/README.md), reachable by name too:
+``region=de_rye_strip``."""
 
 
 @dataclass(frozen=True)
@@ -95,19 +98,26 @@ def is_geojson_path(text: str) -> bool:
 
 
 def named_regions() -> list[str]:
-    """Names ``region=`` accepts besides paths and WKT."""
-    return ["paper_square", *sorted(p.stem for p in EXAMPLES_DIR.glob("*.geojson"))]
+    """Names ``region=`` accepts besides paths and WKT: ``paper_square``, the shipped
+    examples, then the shipped fields."""
+    return [
+        "paper_square",
+        *(p.stem for d in (EXAMPLES_DIR, FIELDS_DIR) for p in sorted(d.glob("*.geojson"))),
+    ]
 
 
 def resolve(text: str) -> str:
-    """A region name (``paper_square`` or a shipped example) as WKT or a file path."""
+    """A region name (``paper_square``, a shipped example or field) as WKT or a file path;
+    an example wins over a field of the same name."""
     from .params import paper_square_wkt
 
     text = str(text).strip()
     if text == "paper_square":
         return paper_square_wkt()
-    if text.isidentifier() and (EXAMPLES_DIR / f"{text}.geojson").is_file():
-        return str(EXAMPLES_DIR / f"{text}.geojson")
+    if text.isidentifier():
+        for folder in (EXAMPLES_DIR, FIELDS_DIR):
+            if (folder / f"{text}.geojson").is_file():
+                return str(folder / f"{text}.geojson")
     return text
 
 

@@ -12,16 +12,31 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 from scipy.optimize import minimize_scalar
 
-from ..airspace import Airspace
+from ..airspace import ROUTE_QUAD_SEGS, Airspace
 from ..coverage import CoverageMap, Window
 from ..dubins import to_point_length
 from ..energy import PowerModel
-from ..kinematics import TurnModel, load_factor
+from ..kinematics import TurnModel, bank_angle, load_factor
 from ..objective import Outcome, area_term, performance_index, priority
 from ..params import Pose, Scenario
+from ..regions import boundary_tolerance_m
 from .base import Decision, PlannerSpec
+
+NO_FLY_TOUCH_M = 1e-3
+"""Intrusion counted for a path that touches the keep-out without running inside it (its
+length inside is 0) [m]: such a candidate is infeasible all the same."""
+
+
+HOMING_SLACK_STEPS = 1
+"""Steps of flight at the rate bound's power (or time) the exit reserve keeps beyond the
+way home it prices. The homing is flown as tau-long constant-rate arcs, replanned at the
+end of each, not as the turn-then-straight path the reserve assumes: the arc that turns the
+vehicle to face home cannot stop turning when it does (a whole step at the bound turns it
+by bound x tau, 265 deg at tau = 6 s), so it can gain nothing towards home; and since J
+picks the candidate that leaves just over the reserve, no other slack is left."""
 
 
 class RecedingHorizonPlanner:
@@ -50,8 +65,23 @@ class RecedingHorizonPlanner:
         self.rates = scenario.candidate_rates_rad_s
         self.reach_m = 1.2 * self.speed * self.tau + self.radius
         self.dubins_reserve = r.exit_reserve == "dubins"
-        self.turn_m = self.speed / self.bound  # tightest turn the planner may command
+        # the tightest turns the candidates fly, left and right: +-bound, or the discrete
+        # set's largest rates of either sign (no escape circle if it has none)
+        if self.rates is None:
+            self.escape_rates = (self.bound, -self.bound)
+        else:
+            turns = [w for w in self.rates if w != 0.0]
+            self.escape_rates = tuple({max(turns, default=0.0), min(turns, default=0.0)} - {0.0})
+        # how fast the way home turns [rad/s] (the bound if the set cannot turn at all)
+        self.turn_rate = max((abs(w) for w in self.escape_rates), default=self.bound)
+        self.turn_m = self.speed / self.turn_rate  # the tightest turn the planner commands
+        self.turn_w = float(self.power.power_w(load_factor(self.turn_rate, self.speed)))
         self.airspace = Airspace.build(scenario)
+        self.zoned = not self.airspace.empty
+        self.way_home = way_home(coverage.region, self.airspace, scenario)
+        self.capture_m = scenario.capture_radius_m
+        self.slack_s = HOMING_SLACK_STEPS * self.tau
+        self.homing = False  # a decision has turned home: the mission ends at the exit
 
     def reference_xy(self) -> None:
         """No path laid out in advance: the flown path is the plan."""
@@ -66,29 +96,155 @@ class RecedingHorizonPlanner:
         window: Window,
         centroid: tuple[float, float] | None,
     ) -> tuple[float, Outcome, tuple[np.ndarray, np.ndarray, np.ndarray]]:
-        """J of one candidate turn rate, with its outcome and predicted path."""
-        x, y, psi, _ = self.turn.propagate(
+        """J of one candidate turn rate, with its outcome and predicted path.
+
+        While homing (S = 0 for the candidate, or a decision has turned home already) a
+        path that reaches the capture circle of the exit ends the mission there: the
+        candidate is judged where it arrives (``Outcome.arrival``), not at the step's end.
+        """
+        x, y, psi, w = self.turn.propagate(
             state.x_m, state.y_m, state.psi_rad, omega, self.dt, self.steps, state.omega_rad_s
         )
         px = np.concatenate(([state.x_m], x))
         py = np.concatenate(([state.y_m], y))
         new_area = window.new_area(px, py, self.radius)
         end = (float(x[-1]), float(y[-1]))
-        d_exit = math.hypot(end[0] - self.exit_xy[0], end[1] - self.exit_xy[1])
-        if self.dubins_reserve:
-            reach = to_point_length((end[0], end[1], float(psi[-1])), self.exit_xy, self.turn_m)
-            t_exit = reach / self.speed
+        d_exit, t_exit, t_turn = self.home(end, float(psi[-1]), float(w[-1]))
+        energy = self.scenario.settings.constraint == "energy"
+        if energy:
+            power_w = float(self.power.power_w(load_factor(omega, self.speed)))
+            remaining, reserve = energy_j - power_w * self.tau, self.reserve_j(t_exit, t_turn)
         else:
-            t_exit = d_exit / self.speed
-        if self.scenario.settings.constraint == "energy":
-            step_energy = float(self.power.power_w(load_factor(omega, self.speed))) * self.tau
-            remaining, reserve = energy_j - step_energy, self.required_w * t_exit
-        else:
-            remaining, reserve = self.scenario.settings.duration_s - (time_s + self.tau), t_exit
+            power_w = 0.0
+            remaining = self.scenario.settings.duration_s - (time_s + self.tau)
+            reserve = t_exit + self.slack_s
+        arrival = 0.0
+        if self.homing or not remaining > reserve:
+            near = np.hypot(x - self.exit_xy[0], y - self.exit_xy[1]) <= self.capture_m
+            if near.any():
+                i = int(np.argmax(near))
+                t = (i + 1) * self.dt
+                if energy:
+                    left = energy_j - power_w * t
+                else:
+                    left = self.scenario.settings.duration_s - (time_s + t)
+                if left >= 0.0:  # the budget lasts until the vehicle is in
+                    arrival, remaining, reserve = (i + 1) / self.steps, left, 0.0
+                    end = (float(x[i]), float(y[i]))
+                    d_exit = math.hypot(end[0] - self.exit_xy[0], end[1] - self.exit_xy[1])
+                    px, py = px[: i + 2], py[: i + 2]
         outside = 0.0 if self.coverage.contains(*end) else self.coverage.distance_outside(*end)
-        no_fly = self.airspace.violation_m(px, py)
-        outcome = Outcome(new_area, end, remaining, reserve, d_exit, outside, no_fly)
+        no_fly = 0.0
+        if self.zoned:
+            no_fly = self.intrusion_m(px, py)
+            if not arrival:  # the mission ends on arrival: no need to turn clear after it
+                no_fly += self.circle_intrusion_m(end[0], end[1], float(psi[-1]), float(w[-1]))
+        outcome = Outcome(new_area, end, remaining, reserve, d_exit, outside, no_fly, arrival)
         return self.cost(outcome, centroid), outcome, (x, y, psi)
+
+    # -- the way home ---------------------------------------------------------------------------
+    def home(
+        self, end: tuple[float, float], psi_rad: float, omega_rad_s: float
+    ) -> tuple[float, float, float]:
+        """The way home from a candidate's end pose, around the zones.
+
+        Returns the distance to the exit along the route that keeps the margin [m] (the
+        straight distance without zones, or where no route exists: an end inside the
+        keep-out), the time t_exit the reserve assumes getting home takes [s], and how much
+        of it the vehicle turns at the rate bound [s].
+
+        The route's first leg runs to its first node (the exit when it is in sight). The
+        vehicle first turns to face it, at the bound: by the heading change over the bound,
+        plus the turn model's roll into that turn and out of it (none on the 3-DOF). Then
+        t_exit is, with ``exit_reserve=straight``, that turn and the routed length flown at
+        v; with ``exit_reserve=dubins``, the roll and the turn-then-straight path to the
+        first node (``dubins.to_point_length``), then the rest of the route, at v.
+        """
+        first, rest = self.exit_xy, 0.0
+        if self.way_home is not None:
+            leg = self.way_home.first_leg(end)
+            if leg is not None:
+                first, rest = leg
+        dx, dy = first[0] - end[0], first[1] - end[1]
+        distance = math.hypot(dx, dy) + rest
+        turn = math.remainder(math.atan2(dy, dx) - psi_rad, 2.0 * math.pi)
+        phi = float(bank_angle(math.copysign(self.turn_rate, turn), self.speed))
+        roll = self.turn.roll_time_s(
+            float(bank_angle(omega_rad_s, self.speed)), phi
+        ) + self.turn.roll_time_s(phi, 0.0)
+        t_turn = abs(turn) / self.turn_rate + roll
+        if self.dubins_reserve:
+            reach = to_point_length((end[0], end[1], psi_rad), first, self.turn_m) + rest
+            return distance, reach / self.speed + roll, t_turn
+        return distance, distance / self.speed + t_turn, t_turn
+
+    def reserve_j(self, t_exit_s: float, t_turn_s: float) -> float:
+        """The energy reserve of eq. (13) [J]: P_required t_exit, with the turn to face home
+        at the power of its load factor, and ``HOMING_SLACK_STEPS`` steps at that power."""
+        extra = self.turn_w - self.required_w
+        return self.required_w * t_exit_s + extra * t_turn_s + self.turn_w * self.slack_s
+
+    # -- no-fly zones ---------------------------------------------------------------------------
+    def intrusion_m(self, px: np.ndarray, py: np.ndarray) -> float:
+        """How far the polyline (px, py) runs inside the keep-out [m]: 0 when it keeps the
+        margin, at least ``NO_FLY_TOUCH_M`` when it does not."""
+        if self.airspace.clear(px, py):
+            return 0.0
+        line = shapely.LineString(np.column_stack([px, py]))
+        inside = float(shapely.intersection(self.airspace.keep_out, line).length)
+        return max(inside, NO_FLY_TOUCH_M)
+
+    def escape_circles(
+        self, x_m: float, y_m: float, psi_rad: float, omega_rad_s: float
+    ) -> np.ndarray:
+        """The full turns at the escape rates (left and right at the bound) from a pose
+        turning at ``omega_rad_s``, on the turn model ((k, m + 1, 2), the pose first [m]).
+
+        Each lasts one revolution, 2 pi / |rate|, plus the turn model's roll into the rate
+        (none on the 3-DOF), so that the circle it ends on is flown whole: the first step
+        of it, flown next, again ends where a full circle is checked.
+        """
+        paths = []
+        for rate in self.escape_rates:
+            roll = self.turn.roll_time_s(
+                float(bank_angle(omega_rad_s, self.speed)), float(bank_angle(rate, self.speed))
+            )
+            m = int(math.ceil((2.0 * math.pi / abs(rate) + roll) / self.dt - 1e-9))
+            x, y, _, _ = self.turn.propagate(x_m, y_m, psi_rad, rate, self.dt, m, omega_rad_s)
+            paths.append(np.column_stack([np.concatenate(([x_m], x)), np.concatenate(([y_m], y))]))
+        n = max(len(p) for p in paths)  # pad the shorter with its last point
+        return np.stack([np.vstack([p, np.repeat(p[-1:], n - len(p), axis=0)]) for p in paths])
+
+    def circle_reach_m(self, omega_rad_s: float) -> float:
+        """How far from its start an escape circle can reach [m]: the roll into its rate
+        flown straight, then the diameter of the polygon the 3-DOF's steps of dt inscribe
+        in the circle (v dt / (2 sin(w dt / 2)) its radius)."""
+        phi = float(bank_angle(omega_rad_s, self.speed))
+        reach = 0.0
+        for rate in self.escape_rates:
+            radius = self.speed * self.dt / (2.0 * math.sin(0.5 * abs(rate) * self.dt))
+            roll = self.turn.roll_time_s(phi, float(bank_angle(rate, self.speed)))
+            reach = max(reach, 2.0 * radius + self.speed * roll)
+        return reach
+
+    def circle_intrusion_m(
+        self, x_m: float, y_m: float, psi_rad: float, omega_rad_s: float
+    ) -> float:
+        """0 if from the pose one full turn at an escape rate keeps the margin, else how far
+        the best of them runs inside the keep-out [m] (at least ``NO_FLY_TOUCH_M``). Only
+        predicted when the keep-out is within a circle's reach; never with no rate to turn
+        at (a discrete set of straight flight only: (a) alone then holds)."""
+        if not self.escape_rates:
+            return 0.0
+        keep_out = self.airspace.keep_out
+        gap = float(shapely.distance(keep_out, shapely.Point(x_m, y_m)))
+        if gap > self.circle_reach_m(omega_rad_s):
+            return 0.0
+        circles = self.escape_circles(x_m, y_m, psi_rad, omega_rad_s)
+        if self.airspace.clear_many(circles).any():
+            return 0.0
+        inside = shapely.length(shapely.intersection(keep_out, shapely.linestrings(circles)))
+        return max(float(np.min(inside)), NO_FLY_TOUCH_M)
 
     def decide(self, state: Pose, energy_j: float, time_s: float) -> Decision:
         """Pick w for the next tau: best of the discrete set, or minimised over the range."""
@@ -115,16 +271,36 @@ class RecedingHorizonPlanner:
         if self.rates is not None:
             best = min(self.rates, key=j)  # ties go to the first in the set's order
         else:
-            best = self._minimise(j)
+            best = self._minimise(j, self.settings.optimizer)
+            if self.missed(memo, float(best)):
+                self._minimise(j, "global")
+                best = min(memo, key=lambda w: memo[w][0])
         cost, outcome, (x, y, psi) = memo[float(best)]
-        s = priority(outcome.remaining, outcome.reserve)  # S of eqs. (9)-(10), boundary aside
+        s = 0.0 if outcome.arrival else priority(outcome.remaining, outcome.reserve)
+        self.homing = self.homing or s == 0.0  # S of eqs. (9)-(10), boundary aside
         return Decision(float(best), cost, s, len(memo), outcome, x, y, psi, homing=s == 0.0)
 
-    def _minimise(self, j) -> float:
+    def missed(self, memo: dict, best: float) -> bool:
+        """Whether the continuous optimiser's rate ``best`` may be a local minimum, so that
+        the global optimiser's grid over [-bound, bound] (``optimizer_grid_points``, the
+        bounds included) is searched too: when a rate it tried breaks the no-fly constraint
+        (infeasible rates cut [-bound, bound] into intervals and a bounded minimiser keeps
+        to one; the circle the last step checked, on the grid's bounds, is feasible), and
+        while homing, when J is the distance to go: a turn either way, with walls where a
+        step would end outside the region, makes it multimodal, and a minimiser kept to
+        one basin can circle in it for good (a full turn ends where it began, and so comes
+        to the same decision) or, within a step of the exit, miss the narrow band of rates
+        that arrive."""
+        if any(o.no_fly_m > 0.0 for _, o, _ in memo.values()):
+            return True
+        o = memo[best][1]
+        return not o.arrival and (self.homing or o.remaining <= o.reserve)
+
+    def _minimise(self, j, optimizer: str) -> float:
         r = self.settings
         b = self.bound
         opts = {"xatol": r.xatol_rad_s}
-        if r.optimizer == "fminbnd":
+        if optimizer == "fminbnd":
             return float(minimize_scalar(j, bounds=(-b, b), method="bounded", options=opts).x)
         grid = np.linspace(-b, b, r.grid_points)
         costs = [j(w) for w in grid]
@@ -132,6 +308,69 @@ class RecedingHorizonPlanner:
         lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
         refined = float(minimize_scalar(j, bounds=(lo, hi), method="bounded", options=opts).x)
         return refined if j(refined) <= costs[i] else float(grid[i])
+
+
+ROUTE_NODE_GAP_M = 0.5
+"""How much farther than a turn radius (or the margin) off the zones the route nodes lie
+[m]: ``Airspace``'s own node ring, mirrored so that ``WayHome``'s routes are its
+``distance_to``'s (its nodes are not public)."""
+
+
+class WayHome:
+    """Shortest margin-keeping routes to one goal from many points on ``space``'s route
+    graph (an ``Airspace``): each route's first leg and the length of the rest, so that a
+    route's length is ``space.distance_to``'s. The nodes' lengths on are computed once; a
+    point's route then takes one visibility test per node."""
+
+    def __init__(self, space: Airspace, goal: tuple[float, float]) -> None:
+        self.space = space
+        self.goal = (float(goal[0]), float(goal[1]))
+        gap = max(space.turn_radius_m, space.margin_m) + ROUTE_NODE_GAP_M
+        ring = shapely.buffer(space.no_fly, gap, quad_segs=ROUTE_QUAD_SEGS)
+        nodes = np.unique(shapely.get_coordinates(shapely.boundary(ring)).round(6), axis=0)
+        rest = space.distance_to(self.goal, nodes)
+        on = np.isfinite(rest)  # nodes from which the goal can be reached
+        self.nodes, self.rest = nodes[on], rest[on]
+
+    def first_leg(self, point: tuple[float, float]) -> tuple[tuple[float, float], float] | None:
+        """Where the shortest route from ``point`` to the goal first turns (the goal if it is
+        in sight) and the route's length from there [m]; None if there is no route."""
+        (x, y), (gx, gy) = point, self.goal
+        if self.space.clear(np.array([x, gx]), np.array([y, gy])):
+            return self.goal, 0.0
+        if not len(self.nodes):
+            return None
+        legs = np.stack([np.broadcast_to((x, y), self.nodes.shape), self.nodes], axis=1)
+        length = np.hypot(self.nodes[:, 0] - x, self.nodes[:, 1] - y) + self.rest
+        length[~self.space.clear_many(legs)] = np.inf
+        j = int(np.argmin(length))
+        if not np.isfinite(length[j]):
+            return None
+        return (float(self.nodes[j, 0]), float(self.nodes[j, 1])), float(self.rest[j])
+
+
+def way_home(region, airspace: Airspace, scenario: Scenario) -> WayHome | None:
+    """The routes home of ``RecedingHorizonPlanner.home``: None where a straight line serves
+    (a convex region without zones); around the zones' keep-out where only they are in
+    the way (the region is convex with them filled in); else also around everything
+    outside the region, where a step may not end (eqs. (6a)-(6b)), but for the exit's
+    capture circle, where the mission ends.
+
+    "Outside" lies beyond the region grown by ``regions.boundary_tolerance_m``, so that the
+    boundary, where an exit usually is, is free; routes pass its corners a turn radius
+    off, as they pass the zones'.
+    """
+    tol = boundary_tolerance_m(region)
+    filled = region if airspace.empty else shapely.union(region, airspace.no_fly)
+    if shapely.contains(shapely.buffer(filled, tol), shapely.convex_hull(filled)):
+        return None if airspace.empty else WayHome(airspace, scenario.exit_xy)
+    home = shapely.Point(scenario.exit_xy).buffer(scenario.capture_radius_m)
+    free = shapely.buffer(shapely.union(region, home), tol)
+    frame = shapely.box(*shapely.buffer(free, airspace.turn_radius_m).bounds)
+    outside = shapely.difference(frame, free)
+    if not airspace.empty:
+        outside = shapely.union(outside, airspace.keep_out)
+    return WayHome(Airspace(outside, 0.0, airspace.turn_radius_m), scenario.exit_xy)
 
 
 Planner = RecedingHorizonPlanner
