@@ -3,7 +3,8 @@
 # boundaries of examples/fields (ESA Fusion Competition parcels, CC BY 4.0; no-fly zones,
 # entries and exits as examples/fields/README.md gives them), under the paper's battery.
 # All on the 6-DOF, energy constraint, maneuver power, the paper's +-0.3142 rad/s bound
-# (so every planner turns no tighter than 45 m), tau = 6 s for rhc.
+# (so every planner turns no tighter than 45 m), tau = 6 s for rhc with the heading-aware
+# exit reserve routed round the zones (the paper's straight one ignores the turn home).
 defaults:
   - override /turn_rates: range
   - override /cost: decision
@@ -15,6 +16,7 @@ experiment_name: fields
 plot: false
 export_paths: true  # figures/fields.py draws the best path per field: results/fields_paths.json
 tau: 6.0
+exit_reserve: dubins
 turn_rates:
   bound_rad_s: 0.3142
 

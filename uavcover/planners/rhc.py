@@ -31,8 +31,9 @@ length inside is 0) [m]: such a candidate is infeasible all the same."""
 
 
 HOMING_SLACK_STEPS = 1
-"""Steps of flight at the rate bound's power (or time) the exit reserve keeps beyond the
-way home it prices. The homing is flown as tau-long constant-rate arcs, replanned at the
+"""Steps of flight at the rate bound's power (or time) the heading-aware exit reserve
+(``exit_reserve=dubins``) keeps beyond the way home it prices (the paper's straight one
+keeps none). The homing is flown as tau-long constant-rate arcs, replanned at the
 end of each, not as the turn-then-straight path the reserve assumes: the arc that turns the
 vehicle to face home cannot stop turning when it does (a whole step at the bound turns it
 by bound x tau, 265 deg at tau = 6 s), so it can gain nothing towards home; and since J
@@ -80,7 +81,8 @@ class RecedingHorizonPlanner:
         self.zoned = not self.airspace.empty
         self.way_home = way_home(coverage.region, self.airspace, scenario)
         self.capture_m = scenario.capture_radius_m
-        self.slack_s = HOMING_SLACK_STEPS * self.tau
+        # the paper's straight reserve is the direct path's time alone (reading 6)
+        self.slack_s = HOMING_SLACK_STEPS * self.tau if self.dubins_reserve else 0.0
         self.homing = False  # a decision has turned home: the mission ends at the exit
 
     def reference_xy(self) -> None:
@@ -148,17 +150,20 @@ class RecedingHorizonPlanner:
     ) -> tuple[float, float, float]:
         """The way home from a candidate's end pose, around the zones.
 
-        Returns the distance to the exit along the route that keeps the margin [m] (the
-        straight distance without zones, or where no route exists: an end inside the
-        keep-out), the time t_exit the reserve assumes getting home takes [s], and how much
-        of it the vehicle turns at the rate bound [s].
+        Returns the length of the way home the reserve prices, which homing minimises [m]:
+        the distance to the exit along the route that keeps the margin (the straight
+        distance without zones, or where no route exists: an end inside the keep-out), or
+        with the heading-aware reserve the turn-then-straight path along it; the time
+        t_exit the reserve assumes getting home takes [s]; and how much of it the vehicle
+        turns at the rate bound [s].
 
-        The route's first leg runs to its first node (the exit when it is in sight). The
-        vehicle first turns to face it, at the bound: by the heading change over the bound,
-        plus the turn model's roll into that turn and out of it (none on the 3-DOF). Then
-        t_exit is, with ``exit_reserve=straight``, that turn and the routed length flown at
-        v; with ``exit_reserve=dubins``, the roll and the turn-then-straight path to the
-        first node (``dubins.to_point_length``), then the rest of the route, at v.
+        The route's first leg runs to its first node (the exit when it is in sight). With
+        ``exit_reserve=straight`` (the paper's direct path, reading 6) t_exit is the routed
+        length flown at v, with no turn. With ``exit_reserve=dubins`` the vehicle first
+        turns to face the first node at the bound (the heading change over the bound, plus
+        the turn model's roll into that turn and out of it, none on the 3-DOF): t_exit is
+        the roll and the turn-then-straight path to the first node
+        (``dubins.to_point_length``), then the rest of the route, at v.
         """
         first, rest = self.exit_xy, 0.0
         if self.way_home is not None:
@@ -175,12 +180,13 @@ class RecedingHorizonPlanner:
         t_turn = abs(turn) / self.turn_rate + roll
         if self.dubins_reserve:
             reach = to_point_length((end[0], end[1], psi_rad), first, self.turn_m) + rest
-            return distance, reach / self.speed + roll, t_turn
-        return distance, distance / self.speed + t_turn, t_turn
+            return reach, reach / self.speed + roll, t_turn
+        return distance, distance / self.speed, 0.0
 
     def reserve_j(self, t_exit_s: float, t_turn_s: float) -> float:
-        """The energy reserve of eq. (13) [J]: P_required t_exit, with the turn to face home
-        at the power of its load factor, and ``HOMING_SLACK_STEPS`` steps at that power."""
+        """The energy reserve of eq. (13) [J]: P_required t_exit; with the heading-aware
+        reserve, the turn to face home at the power of its load factor, and
+        ``HOMING_SLACK_STEPS`` steps at that power (both 0 with the straight one)."""
         extra = self.turn_w - self.required_w
         return self.required_w * t_exit_s + extra * t_turn_s + self.turn_w * self.slack_s
 

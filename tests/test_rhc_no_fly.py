@@ -1,0 +1,108 @@
+"""The receding-horizon planner and no-fly zones: a hard constraint on every candidate's
+swept path, with the margin, and a way home routed round the zones."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from conftest import compose_config
+
+from uavcover.airspace import Airspace
+from uavcover.cli import run_mission_from_config
+from uavcover.config import build_scenario
+from uavcover.planners.rhc import WayHome, way_home
+
+SQUARE = "region='POLYGON((0 0, 800 0, 800 800, 0 800, 0 0))'"
+KINEMATIC = ["sim=kinematic", "turn_rates.bound_rad_s=0.3142"]
+
+
+def fly(overrides: list[str]):
+    return run_mission_from_config(compose_config([*KINEMATIC, "planner=rhc", *overrides]))
+
+
+def kept_margin_m(result) -> float:
+    """The least clearance a path that stays out of the keep-out has [m]: the keep-out is
+    the zones buffered by the margin with shapely's 8 segments a quarter circle, whose
+    chords round a corner come within margin cos(pi / 32) of it."""
+    return result.scenario.no_fly_margin_m * math.cos(math.pi / 32) - 1e-6
+
+
+def flown_clearance_m(result) -> float:
+    """Closest approach of the flown path to the zones, from the trajectory itself [m]."""
+    tr = result.trajectory
+    path = shapely.LineString(np.column_stack([tr["x_m"], tr["y_m"]]))
+    return float(path.distance(shapely.from_wkt(result.scenario.no_fly_wkt)))
+
+
+@pytest.mark.parametrize("tau", [2, 6])
+def test_a_zone_straight_ahead_of_the_entry_is_never_entered(tau):
+    # the entry heads for the zone's middle: flying on would cross it within 20 s
+    zone = "POLYGON((300 200, 420 200, 420 560, 300 560, 300 200))"
+    result = fly(
+        [
+            SQUARE,
+            f"no_fly='{zone}'",
+            "mission.entry.x_m=20",
+            "mission.entry.y_m=380",
+            "mission.entry.heading_deg=0",  # along +x, at the zone
+            f"tau={tau}",
+        ]
+    )
+    s = result.summary()
+    assert s["no_fly_violation_m"] == 0.0
+    # on the model it plans on, the flown path keeps the margin
+    assert flown_clearance_m(result) >= kept_margin_m(result)
+    # the summary's clearance is the samples' (every dt), the path's between them is as close
+    assert s["no_fly_clearance_m"] == pytest.approx(flown_clearance_m(result), abs=0.05)
+
+
+def test_a_corridor_that_splits_the_field_is_crossed_only_round_its_ends():
+    corridor = "POLYGON((430 -50, 460 -50, 470 750, 440 750, 430 -50))"
+    result = fly(
+        [
+            "region='POLYGON((0 0, 900 0, 900 700, 0 700, 0 0))'",
+            f"no_fly='{corridor}'",
+            "mission.entry.x_m=20",
+            "mission.entry.y_m=20",
+            "mission.exit.x_m=20",
+            "mission.exit.y_m=680",
+        ]
+    )
+    s = result.summary()
+    assert s["no_fly_violation_m"] == 0.0
+    assert flown_clearance_m(result) >= kept_margin_m(result)
+    assert s["end_reason"] == "exit"
+
+
+def test_without_zones_the_mission_is_the_zone_free_one():
+    # a zone far outside the region's reach changes no decision
+    far = "POLYGON((5000 5000, 5100 5000, 5100 5100, 5000 5100, 5000 5000))"
+    plain = fly([SQUARE, "mission.max_steps=15"])
+    zoned = fly([SQUARE, f"no_fly='{far}'", "mission.max_steps=15"])
+    for key in ("x_m", "y_m", "omega_cmd_rad_s"):
+        np.testing.assert_array_equal(plain.trajectory[key], zoned.trajectory[key])
+
+
+def test_the_way_home_round_a_zone_is_longer_than_the_straight_line_and_keeps_the_margin():
+    zone = "POLYGON((300 100, 500 100, 500 700, 300 700, 300 100))"
+    scenario = build_scenario(
+        compose_config(
+            [*KINEMATIC, SQUARE, f"no_fly='{zone}'", "mission.exit.x_m=780", "mission.exit.y_m=400"]
+        )
+    )
+    region = shapely.from_wkt(scenario.region_wkt)
+    space = Airspace.build(scenario)
+    home = way_home(region, space, scenario)
+    assert isinstance(home, WayHome)
+    start = (100.0, 400.0)  # the zone stands between it and the exit
+    first, rest = home.first_leg(start)
+    straight = math.dist(start, scenario.exit_xy)
+    routed = math.dist(start, first) + rest
+    assert routed > straight
+    # the first leg keeps the margin, and so does the rest of the route by construction
+    assert space.clear(np.array([start[0], first[0]]), np.array([start[1], first[1]]))
+    # the length agrees with the airspace's own shortest route
+    assert routed == pytest.approx(float(space.distance_to(scenario.exit_xy, np.array([start]))[0]))
+    # in sight of the exit the first leg is the exit itself
+    assert home.first_leg((700.0, 400.0)) == (scenario.exit_xy, 0.0)
