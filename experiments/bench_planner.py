@@ -91,6 +91,58 @@ def main() -> None:
         **machine,
     )
 
+    field_missions(machine)
+
+
+FIELD_AREA_KM2 = (0.5, 1.5)
+"""The shipped fields timed by ``field_missions``: those of about 1 km^2."""
+
+
+def field_missions(machine: dict) -> None:
+    """Each planner on each shipped field of about 1 km^2, planned and flown on the
+    kinematic model (issue 10's target: <= 2 s wall): median and worst over the fields."""
+    from hydra import compose, initialize_config_dir
+
+    from uavcover.cli import CONF_DIR, run_mission_from_config
+    from uavcover.config import register_configs
+    from uavcover.regions import FIELDS_DIR, load_area
+
+    register_configs()
+    fields = []
+    for path in sorted(FIELDS_DIR.glob("*.geojson")):
+        area_km2 = load_area(path.stem).region.area / 1e6
+        if FIELD_AREA_KM2[0] <= area_km2 <= FIELD_AREA_KM2[1]:
+            fields.append(path.stem)
+    for planner in ("rhc", "boustrophedon", "spiral"):
+        walls = {}
+        for name in fields:
+            overrides = [
+                f"region={name}",
+                f"planner={planner}",
+                "sim=kinematic",
+                "turn_rates.bound_rad_s=0.3142",
+            ]
+            with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
+                cfg = compose(config_name="config", overrides=overrides)
+            best = []
+            for _ in range(2):  # the better of two: the machine is shared
+                t0 = time.perf_counter()
+                run_mission_from_config(cfg)
+                best.append(time.perf_counter() - t0)
+            walls[name] = min(best)
+        worst = max(walls, key=walls.get)
+        emit(
+            "field_1km2_kinematic_wall",
+            statistics.median(walls.values()),
+            "s",
+            planner=planner,
+            fields=len(walls),
+            max=round(walls[worst], 4),
+            slowest=worst,
+            target="<= 2 s",
+            **machine,
+        )
+
 
 if __name__ == "__main__":
     main()
