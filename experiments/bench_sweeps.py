@@ -1,5 +1,7 @@
-"""Sweep speed (issue 4's targets): `make reproduce` from an empty cache and fully cached,
-and the speed-up of a sweep on 2 jobs over 1. One JSON line per figure; run by `make bench`.
+"""Sweep speed (issues 4 and 11): `make reproduce` from an empty cache and fully cached, the
+speed-up of a sweep on 2 jobs over 1 (beside what 2 bare processes reach on the same
+missions), and the 6-DOF missions per second per core. One JSON line per figure; run by
+`make bench`.
 
 Everything runs in a temporary folder, so the committed results are not touched.
 """
@@ -78,6 +80,11 @@ def main() -> None:
         ]
         emit("reproduce_empty_cache_wall", timed(cmd), "s", target="<= 300 s", cpus=cpus)
         emit("reproduce_cached_wall", timed(cmd), "s", target="<= 15 s", cpus=cpus)
+        one = time.perf_counter()
+        _missions(6.0)
+        per_core = 3.0 / (time.perf_counter() - one)
+        emit("sixdof_missions_per_s_per_core", per_core, "1/s", tau_s=6.0, cpus=cpus)
+        emit("bare_processes_speedup_2_over_1", parallel_ceiling(), "x", cpus=cpus)
         for experiment, runs in (("fig12", 27), ("fig14_15", 18)):
             walls = {}
             for jobs in (1, 2):
@@ -87,6 +94,7 @@ def main() -> None:
                         UAVCOVER,
                         "-m",
                         f"experiment={experiment}",
+                        "scenario.count=1",  # the paper's scenario: 27 or 18 runs
                         f"hydra.launcher.n_jobs={jobs}",
                         f"results_dir={out}",
                         f"hydra.sweep.dir={out / 'multirun'}",
@@ -98,7 +106,7 @@ def main() -> None:
                 f"sweep_{experiment}_speedup_2_over_1_jobs",
                 walls[1] / walls[2],
                 "x",
-                target=">= 1.7",
+                target=">= 1.8",
                 cpus=cpus,
             )
 

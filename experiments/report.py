@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +17,9 @@ import numpy as np
 import pandas as pd
 
 from uavcover import tracking
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # a script folder: claims.py beside
+import claims  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 PAPER_BOUND = 0.3142
@@ -34,23 +38,47 @@ def load(results: Path, name: str) -> pd.DataFrame:
     return frame[frame["status"] == "ok"]
 
 
-def series(frame: pd.DataFrame, value: str, **where) -> pd.Series:
-    """``value`` by tau for the rows matching ``where`` (floats compared to 1e-3)."""
-    rows = frame
+def matching(frame: pd.DataFrame, **where) -> pd.DataFrame:
+    """The rows matching ``where`` (floats compared to 1e-3), every scenario."""
+    rows = claims.with_scenarios(frame)
     for key, want in where.items():
         if isinstance(want, float):
             rows = rows[(rows[key] - want).abs() < 1e-3]
         else:
             rows = rows[rows[key] == want]
+    return rows
+
+
+def series(frame: pd.DataFrame, value: str, **where) -> pd.Series:
+    """``value`` by tau for the rows matching ``where``, in the paper's scenario (0)."""
+    rows = matching(frame, **where)
+    rows = rows[rows["scenario_index"] == 0]
     return rows.drop_duplicates("tau_s").set_index("tau_s")[value].sort_index()
+
+
+def median_series(frame: pd.DataFrame, value: str, **where) -> pd.Series:
+    """The median of ``value`` over the scenarios, by tau, for the rows matching ``where``."""
+    rows = matching(frame, **where).drop_duplicates(["tau_s", "scenario_index"])
+    return rows.groupby("tau_s")[value].median().sort_index()
+
+
+def scenario_count(frame: pd.DataFrame) -> int:
+    """How many scenarios the table flew (1 for results written before scenarios)."""
+    return int(claims.with_scenarios(frame)["scenario_index"].nunique()) if len(frame) else 0
 
 
 @dataclass
 class Claim:
+    """One claim: its verdict and numbers; for a claim judged over scenarios also its
+    statistics (``claims.ClaimStats``) and the verdict of the paper's scenario alone."""
+
     figure: str
     claim: str
     verdict: str
     numbers: str
+    stats: claims.ClaimStats | None = None
+    paper: str = ""
+    unit: str = ""
 
 
 def better(a: pd.Series, b: pd.Series, higher: bool) -> tuple[int, int, float]:
@@ -131,7 +159,7 @@ def tau6_tracking(results: Path, s6: dict) -> dict[str, float]:
 
 def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Claim]]:
     f10, f12, f13, f14 = (load(results, n) for n in ("fig10_11", "fig12", "fig13", "fig14_15"))
-    claims: list[Claim] = []
+    found: list[Claim] = []
     out = [
         "# Results",
         "",
@@ -200,7 +228,7 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
         ]
         e6 = r6[tracking.KEY]
         verdict = "holds" if e6 <= 0.35 else "partly" if e6 <= 1.0 else "does not hold"
-        claims.append(
+        found.append(
             Claim(
                 "11",
                 "tracking error of the 6-DOF stays below about 0.35 % (tau = 6 s)",
@@ -247,7 +275,6 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
             "the energy constraint ends nearer the exit in most cases",
         ),
     ]
-    by_figure = {}
     for frame, fig, title, named, pair, cov_claim, exit_claim in sections:
         out += [f"## {title}", "", f"![Fig. {fig}](../figures/fig{fig}.png)", ""]
         if fig == "14":
@@ -259,103 +286,205 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
             ]
         if not len(frame):
             continue
+        n = scenario_count(frame)
         values = ["coverage_pct", "exit_distance_m"] + (["duration_s"] if fig == "14" else [])
-        got = {v: {name: series(frame, v, **where) for name, where in named} for v in values}
-        by_figure[fig] = got
         heads = {
-            "coverage_pct": ("Coverage [%]:", "{:.1f}"),
-            "exit_distance_m": ("Distance from the exit [m]:", "{:.0f}"),
-            "duration_s": ("Duration [s]:", "{:.0f}"),
+            "coverage_pct": ("Coverage [%]", "{:.1f}"),
+            "exit_distance_m": ("Distance from the exit [m]", "{:.0f}"),
+            "duration_s": ("Duration [s]", "{:.0f}"),
         }
+        where = dict(named)
         for v in values:
-            out += [heads[v][0], "", table(frame, got[v], heads[v][1]), ""]
+            columns = {name: series(frame, v, **w) for name, w in named}
+            if n > 1:
+                columns |= {f"{name}, median": median_series(frame, v, **w) for name, w in named}
+            head = heads[v][0] + (
+                f": the paper's scenario, and the median over all {n} scenarios:" if n > 1 else ":"
+            )
+            out += [head, "", table(frame, columns, heads[v][1]), ""]
         if pair is not None:  # the claimed winner first
             w, lo = pair
-            claims.append(
-                claim_better(
-                    f"{fig}a",
-                    cov_claim,
-                    got["coverage_pct"][w],
-                    got["coverage_pct"][lo],
-                    True,
-                    "%",
-                    w.split()[0],
+            name = w.split()[0]
+            for part, value, text, higher, unit in (
+                ("a", "coverage_pct", cov_claim, True, "points"),
+                ("b", "exit_distance_m", exit_claim, False, "m"),
+            ):
+                found.append(
+                    stat_claim(
+                        f"{fig}{part}", text, frame, where[w], where[lo], value, higher, unit, name
+                    )
                 )
-            )
-            claims.append(
-                claim_better(
-                    f"{fig}b",
-                    exit_claim,
-                    got["exit_distance_m"][w],
-                    got["exit_distance_m"][lo],
-                    False,
-                    "m",
-                    w.split()[0],
-                )
-            )
-    if "14" in by_figure:
-        cov, ext, dur = (
-            by_figure["14"][v] for v in ("coverage_pct", "exit_distance_m", "duration_s")
-        )
-        a, b = cov["energy"].align(cov["time"], join="inner")
-        d = (a - b).abs()
-        v = (
-            "holds"
-            if d.mean() <= 2 and d.max() <= 5
-            else "partly"
-            if d.mean() <= 5
-            else "does not hold"
-        )
-        claims.append(
-            Claim(
-                "14a",
-                "energy and time constraints give similar coverage",
-                v,
-                f"mean absolute difference {d.mean():.1f} points, largest {d.max():.1f} "
-                f"(similar: mean <= 2 and largest <= 5 points)",
-            )
-        )
-        claims.append(
-            claim_better(
-                "14b",
-                "the energy constraint ends nearer the exit in most cases",
-                ext["energy"],
-                ext["time"],
-                False,
-                "m",
-                "energy",
-            )
-        )
-        short = dur["time"] < 420 - 1
-        v = "holds" if short.all() else "partly" if short.mean() >= 0.5 else "does not hold"
-        claims.append(
-            Claim(
-                "15",
-                "with maneuver power the time-constrained mission falls short of 420 s",
-                v,
-                f"{int(short.sum())}/{len(short)} tau below 419 s; mean "
-                f"{dur['time'].mean():.0f} s, range {dur['time'].min():.0f}-"
-                f"{dur['time'].max():.0f} s",
-            )
-        )
+        if fig == "14":
+            found += time_energy_claims(frame, where)
 
     out += baselines_section(load(results, "baselines"))
     out += fields_section(load(results, "fields"))
     out += reserve_section(load(results, "exit_reserve"))
     out += airframe_section(load(results, "airframe_power"))
     out += envelope_section(results)
-    out += [
+    out += claims_section(found)
+    return "\n".join(out) + "\n", found
+
+
+NOMINAL_DURATION_S = 420.0
+"""T_f of the time-constrained missions (Sec. 5) [s]."""
+
+SIMILAR_MARGIN_PTS = 2.0
+"""Claim 14a's "similar coverage": the mean difference within +-2 points."""
+
+
+def stat_claim(figure, text, frame, winner, loser, value, higher, unit, name) -> Claim:
+    """A *better* claim judged over the scenarios, with the paper's scenario's verdict by
+    the single-mission rule (``verdict_better``)."""
+    diffs = claims.paired_differences(
+        matching(frame, **winner), matching(frame, **loser), value, higher
+    )
+    judged = claims.judge(diffs)
+    paper = claim_better(
+        figure,
+        text,
+        series(frame, value, **winner),
+        series(frame, value, **loser),
+        higher,
+        unit,
+        name,
+    )
+    numbers = f"{name}'s advantage: " + judged.pooled.text(unit)
+    return Claim(figure, text, judged.pooled.verdict, numbers, judged, paper.verdict, unit)
+
+
+def time_energy_claims(frame: pd.DataFrame, where: dict) -> list[Claim]:
+    """Claims 14a (similar coverage under either constraint), 14b (the energy constraint
+    ends nearer the exit) and 15 (the time-constrained mission falls short of T_f)."""
+    time_rows, energy_rows = matching(frame, **where["time"]), matching(frame, **where["energy"])
+    out = []
+    d = claims.paired_differences(energy_rows, time_rows, "coverage_pct", higher=True)
+    judged = claims.judge(d, "similar", margin=SIMILAR_MARGIN_PTS)
+    cov_t, cov_e = (
+        series(frame, "coverage_pct", **where["time"]),
+        series(frame, "coverage_pct", **where["energy"]),
+    )
+    gap = (cov_e - cov_t).abs().dropna()
+    paper = (
+        "holds"
+        if len(gap) and gap.mean() <= 2 and gap.max() <= 5
+        else "partly"
+        if len(gap) and gap.mean() <= 5
+        else "does not hold"
+    )
+    out.append(
+        Claim(
+            "14a",
+            "energy and time constraints give similar coverage",
+            judged.pooled.verdict,
+            "energy - time: "
+            + judged.pooled.text("points")
+            + f" (similar: within +-{SIMILAR_MARGIN_PTS:g} points)",
+            judged,
+            paper,
+            "points",
+        )
+    )
+    out.append(
+        stat_claim(
+            "14b",
+            "the energy constraint ends nearer the exit in most cases",
+            frame,
+            where["energy"],
+            where["time"],
+            "exit_distance_m",
+            False,
+            "m",
+            "energy",
+        )
+    )
+    rows = time_rows.drop_duplicates(["tau_s", "scenario_index"])
+    short = rows.assign(d=NOMINAL_DURATION_S - rows["duration_s"])
+    judged = claims.judge(short[["tau_s", "scenario_index", "d"]])
+    dur = series(frame, "duration_s", **where["time"])
+    below = dur < NOMINAL_DURATION_S - 1
+    paper = "holds" if below.all() else "partly" if below.mean() >= 0.5 else "does not hold"
+    out.append(
+        Claim(
+            "15",
+            f"with maneuver power the time-constrained mission falls short of "
+            f"{NOMINAL_DURATION_S:g} s",
+            judged.pooled.verdict,
+            f"{NOMINAL_DURATION_S:g} s - duration: " + judged.pooled.text("s"),
+            judged,
+            paper,
+            "s",
+        )
+    )
+    return out
+
+
+def claims_section(found: list[Claim]) -> list[str]:
+    """The claims table (the statistical one) and the per-tau statistics behind it."""
+    judged = [c for c in found if c.stats is not None]
+    n = max((c.stats.pooled.n for c in judged), default=0)
+    out = [
         "## The paper's claims against these runs",
         "",
-        "Verdicts: a comparison *holds* when the claimed winner is better on average over "
-        "tau and at two thirds or more of the tau values, is *partly* true when only one of "
-        "the two is met (or it wins at half of them), and otherwise *does not hold*.",
+        f"Each claim of Figs. 12-15 compares two formulations flown on the same {n} "
+        "scenarios per tau: scenario 0 is the paper's (Sec. 5: entry (10, 10) heading 45 "
+        "deg), the others draw the entry point uniformly along the square's boundary and "
+        "its heading within +-60 deg of the direction to the centroid, from a seeded "
+        "stream per scenario (`scenario.seed`, `scenario.count`; uavcover/scenarios.py). "
+        "The difference between the two formulations in the claimed direction is taken "
+        "scenario by scenario (a paired comparison: both fly the same entry); per tau over "
+        "its scenarios, and pooled over tau as each scenario's mean difference over the tau "
+        f"values. Given: the mean difference, a bootstrap {claims.CONFIDENCE:.0%} "
+        f"confidence interval of it (BCa, {claims.RESAMPLES} resamples, seeded) and the "
+        "two-sided Wilcoxon signed-rank p-value (zero differences dropped).",
         "",
-        "| figure | claim | verdict | numbers |",
-        "|---|---|---|---|",
+        "Verdict rule: a claim that one formulation is better **holds** when the interval "
+        "excludes 0 in the claimed direction, is **contradicted** when it excludes 0 the "
+        "other way, and otherwise shows **no detectable effect**. Claim 14a (similar "
+        f"coverage) **holds** when the interval lies within +-{SIMILAR_MARGIN_PTS:g} "
+        "points, is **contradicted** when it lies wholly outside, and is otherwise "
+        "**inconclusive**. The last column is the verdict the paper's scenario alone gives "
+        "by the single-mission rule used before scenarios (better on average over tau and "
+        "at two thirds or more of the tau values: *holds*; one of the two or half the tau: "
+        "*partly*; else *does not hold*; Fig. 11's by its threshold).",
+        "",
+        "| figure | claim | verdict | pooled difference [95 % CI], Wilcoxon p, N scenarios "
+        "| tau where it holds | the paper's scenario alone |",
+        "|---|---|---|---|---|---|",
     ]
-    out += [f"| {c.figure} | {c.claim} | **{c.verdict}** | {c.numbers} |" for c in claims]
-    return "\n".join(out) + "\n", claims
+    for c in found:
+        if c.stats is None:
+            out.append(
+                f"| {c.figure} | {c.claim} | **{c.verdict}** | {c.numbers} | - | {c.verdict} |"
+            )
+            continue
+        out.append(
+            f"| {c.figure} | {c.claim} | **{c.stats.pooled.verdict}** | {c.numbers} | "
+            f"{c.stats.tau_holding}/{len(c.stats.per_tau)} | {c.paper} |"
+        )
+    if not judged:
+        return out + [""]
+    taus = sorted(set().union(*[set(c.stats.per_tau) for c in judged]))
+    mark = {claims.HOLDS: " ✓", claims.CONTRADICTED: " ✗"}
+    out += [
+        "",
+        "Per tau: the mean difference in the claimed direction [95 % CI] over the scenarios "
+        "(✓ holds, ✗ contradicted, unmarked: no detectable effect or inconclusive):",
+        "",
+        "| tau [s] | " + " | ".join(f"{c.figure} [{c.unit}]" for c in judged) + " |",
+        "|---|" + "---|" * len(judged),
+    ]
+    for tau in taus:
+        cells = []
+        for c in judged:
+            p = c.stats.per_tau.get(tau)
+            cells.append(
+                "-"
+                if p is None
+                else f"{p.mean:+.1f} [{p.low:+.1f}, {p.high:+.1f}]{mark.get(p.verdict, '')}"
+            )
+        out.append(f"| {tau:g} | " + " | ".join(cells) + " |")
+    return out + [""]
 
 
 REGION_NAMES = {
@@ -654,8 +783,10 @@ def airframe_section(frame: pd.DataFrame) -> list[str]:
             f"range {dur.min():.0f}-{dur.max():.0f} s)."
         )
     out += [
-        "Which of Fig. 14-15's claims survive the airframe's power (verdicts by the rules of "
-        "the claims table below). " + " ".join(verdicts) + " Under the time constraint the "
+        "Which of Fig. 14-15's claims survive the airframe's power (the paper's scenario "
+        "only, so verdicts by the single-mission rule stated with the claims table below). "
+        + " ".join(verdicts)
+        + " Under the time constraint the "
         "planner still reasons with T_f = 420 s while the battery pays the flown power; with "
         "Table 1's battery the airframe never runs short of energy within 420 s, so claim 15 "
         "can only hold with the sized one.",
@@ -708,11 +839,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=REPO / "docs" / "results.md")
     parser.add_argument("--figures", type=Path, default=REPO / "figures")
     args = parser.parse_args(argv)
-    text, claims = build(args.results, args.figures)
+    text, found = build(args.results, args.figures)
     tmp = args.out.with_name(f".{args.out.name}.partial")
     tmp.write_text(text)
     tmp.replace(args.out)
-    for c in claims:
+    for c in found:
         print(f"Fig. {c.figure}: {c.verdict}: {c.claim} ({c.numbers})")
     print(f"wrote {args.out}")
     return 0

@@ -60,6 +60,9 @@ def sweep_jobs(name: str, results: Path) -> list[list[str]]:
             list(override.sweep_string_iterator()) if override.is_sweep_override() else [str(value)]
         )
         axes.append([f"{key}={v}" for v in values])
+    count = int(cfg.scenario.count)
+    if count > 1 and "scenario.index" not in (cfg.hydra.sweeper.params or {}):
+        axes.append([f"scenario.index={k}" for k in range(count)])  # as the sweeper adds it
     return [
         [f"experiment={name}", f"results_dir={results}", *combo]
         for combo in itertools.product(*axes)

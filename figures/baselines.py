@@ -37,6 +37,25 @@ REGIONS = {
 COLOURS = {"rhc": "tab:blue", "boustrophedon": "tab:orange", "spiral": "tab:green"}
 
 
+def planner_bars(ax, pivot, rows: list[str], planners: list[str]) -> np.ndarray:
+    """One group of bars per row of ``pivot`` (index: region; columns: planner), one bar per
+    planner in its colour; a missing value leaves a gap. Returns the groups' x positions."""
+    width = 0.8 / max(1, len(planners))
+    xs = np.arange(len(rows))
+    for m, planner in enumerate(planners):
+        vals = [
+            pivot.loc[r, planner] if r in pivot.index and planner in pivot else np.nan for r in rows
+        ]
+        ax.bar(
+            xs + (m - (len(planners) - 1) / 2) * width,
+            vals,
+            width,
+            color=COLOURS.get(planner, "tab:gray"),
+            label=PLANNERS.get(planner, planner),
+        )
+    return xs
+
+
 def _run_files(row: pd.Series, paths: dict):
     """The run's flown path and its region, from ``baselines_paths.json`` (committed)."""
     run = paths["runs"][str(row["run_key"])]
@@ -115,20 +134,7 @@ def make(results: Path, out: Path) -> common.FigureOutput:
         )
     ):
         ax = fig.add_subplot(bottom[0, k])
-        width = 0.8 / max(1, len(planners))
-        xs = np.arange(len(regions))
-        for m, planner in enumerate(planners):
-            vals = [
-                pivot.loc[r, planner] if r in pivot.index and planner in pivot else np.nan
-                for r in regions
-            ]
-            ax.bar(
-                xs + (m - (len(planners) - 1) / 2) * width,
-                vals,
-                width,
-                color=COLOURS[planner],
-                label=PLANNERS[planner],
-            )
+        xs = planner_bars(ax, pivot, regions, planners)
         ax.set_xticks(xs, [REGIONS[r] for r in regions], fontsize=9)
         ax.set_ylabel(label)
         ax.set_title(title)

@@ -3,6 +3,13 @@
 Every script reads only ``results/`` (the sweep CSVs and the tau = 6 s trajectory of
 Figs. 10-11); rows whose ``status`` is not ``ok`` are skipped with a logged warning.
 Figures are drawn on ``matplotlib.figure.Figure`` directly, so no pyplot state is kept.
+
+A sweep may fly several scenarios per job (column ``scenario_index``: 0 is the paper's Sec. 5
+mission, 1..N-1 drew their entry point and heading at random; a CSV without the column is
+all scenario 0). A tau plot then sums up each series at each tau over its scenarios: the
+median as a line with markers, the 10th-90th percentile as a shaded band, and the paper's
+scenario as a thin dashed line on top (``series_points``, ``plot_vs_tau``). With one
+scenario per tau it is one line per series, as before scenarios existed.
 """
 
 from __future__ import annotations
@@ -18,6 +25,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
 from uavcover.params import (
@@ -50,6 +58,23 @@ PAPER_TRACKING_ERROR_PCT = 0.35
 """The paper's worst tracking error at tau = 6 s (Sec. 5.2, Fig. 11) [%]."""
 PAPER_EXIT_XY_M = (10.0, 10.0 + PAPER_SQUARE_SIDE_M)
 """The paper's exit (Sec. 5), used when a summary has no ``exit_x_m`` / ``exit_y_m``."""
+
+SCENARIO_COLUMN = "scenario_index"
+"""Which scenario of a job a row flew: 0 is the paper's Sec. 5 mission, 1..N-1 drew their
+entry point and heading at random (``uavcover/scenarios.py``). A CSV written before the
+column existed (or a row without a value) is scenario 0."""
+SEED_COLUMN = "scenario_seed"
+"""The seed the drawn scenarios came from; scenario k of two seeds are two scenarios."""
+PAPER_SCENARIO = 0
+"""``scenario_index`` of the paper's own scenario (Sec. 5: entry (10, 10) m, heading 45 deg)."""
+BAND_PERCENTILES = (10.0, 90.0)
+"""The shaded band of a tau plot: these percentiles over the scenarios at one tau [%]."""
+
+LegendEntry = tuple[object, str]
+"""A legend handle (an artist, or a tuple of artists drawn on top of each other) and label."""
+
+BAND_ALPHA = 0.18
+"""Opacity of a scenario band: visible, and the lines of the other series show through."""
 
 SIM_NAMES = {"sixdof": "6-DOF", "kinematic": "3-DOF kinematic"}
 MARKERS = ("o", "s", "^", "D", "v", "P")
@@ -85,10 +110,12 @@ def sims_text(frame: pd.DataFrame) -> str:
 
 @dataclass
 class FigureOutput:
-    """What a script wrote, and the numbers it plotted (one row per plotted point)."""
+    """What a script wrote, the numbers it plotted (one row per plotted point) and, for the
+    figures that hand it back, the ``Figure`` itself (to inspect what was drawn)."""
 
     files: list[Path]
     data: pd.DataFrame = field(default_factory=pd.DataFrame)
+    figure: Figure | None = field(default=None, repr=False)
 
 
 def save(fig: Figure, out: Path, name: str) -> list[Path]:
@@ -217,13 +244,88 @@ class Series:
     where: Mapping[str, object]
 
 
+def band_columns(column: str) -> tuple[str, str]:
+    """The points' columns of ``column``'s band: ``('<column>_p10', '<column>_p90')``."""
+    low, high = BAND_PERCENTILES
+    return f"{column}_p{low:g}", f"{column}_p{high:g}"
+
+
+def paper_column(column: str) -> str:
+    """The points' column of ``column`` in the paper's scenario: ``'<column>_paper'``."""
+    return f"{column}_paper"
+
+
+def point_columns(columns: Sequence[str]) -> list[str]:
+    """The columns of ``series_points``: series, tau, medians, bands, paper values, counts."""
+    bands = [c for column in columns for c in band_columns(column)]
+    return ["series", "tau_s", *columns, *bands, *map(paper_column, columns), "scenarios", "runs"]
+
+
+def _whole_numbers(frame: pd.DataFrame, column: str) -> pd.Series:
+    """``column`` as integers, 0 where the column or a value is missing."""
+    if column not in frame:
+        return pd.Series(0, index=frame.index, dtype="int64")
+    return pd.to_numeric(frame[column], errors="coerce").fillna(0).astype("int64")
+
+
+def scenario_keys(frame: pd.DataFrame) -> pd.Series:
+    """Each row's scenario, as a key that tells scenarios apart: ``'0'`` for the paper's
+    (whatever the seed), ``'<seed>:<index>'`` for a drawn one."""
+    index = _whole_numbers(frame, SCENARIO_COLUMN)
+    seed = _whole_numbers(frame, SEED_COLUMN)
+    drawn = seed.astype(str) + ":" + index.astype(str)
+    return drawn.where(index != PAPER_SCENARIO, str(PAPER_SCENARIO)).rename("scenario")
+
+
+def per_scenario(rows: pd.DataFrame, columns: Sequence[str], what: str, label: str) -> pd.DataFrame:
+    """One row per (tau, scenario) of one series: the mean of ``columns`` and the run count.
+
+    ``rows`` has ``tau_s``, ``scenario`` (``scenario_keys``) and ``columns``. Several runs of
+    one scenario at one tau (settings the figure does not tell apart, e.g. two optimizers)
+    are averaged, with a warning; runs of different scenarios never are.
+    """
+    grouped = rows.groupby(["tau_s", "scenario"], sort=True)
+    means = grouped[list(columns)].mean()
+    means["runs"] = grouped.size()
+    repeated = sorted(set(means.index[means["runs"] > 1].get_level_values("tau_s")))
+    if repeated:
+        log.warning(
+            "%s: series %r has several runs of one scenario at tau_s = %s; plotting their mean",
+            what,
+            label,
+            ", ".join(f"{t:g}" for t in repeated),
+        )
+    return means.reset_index()
+
+
+def scenario_spread(scenarios: pd.DataFrame, columns: Sequence[str]) -> pd.DataFrame:
+    """Per tau, over the scenarios of ``per_scenario``: the median of each of ``columns``, its
+    ``BAND_PERCENTILES`` (linear interpolation, as ``numpy.percentile``), the paper scenario's
+    value (NaN where it was not flown or failed) and the scenario and run counts."""
+    grouped = scenarios.groupby("tau_s", sort=True)
+    points = grouped[list(columns)].median()
+    for column in columns:
+        for q, name in zip(BAND_PERCENTILES, band_columns(column), strict=True):
+            points[name] = grouped[column].quantile(q / 100.0)
+    paper = scenarios[scenarios["scenario"] == str(PAPER_SCENARIO)].set_index("tau_s")
+    for column in columns:
+        points[paper_column(column)] = paper[column].reindex(points.index)
+    points["scenarios"] = grouped.size()
+    points["runs"] = grouped["runs"].sum()
+    return points.reset_index()
+
+
 def series_points(
     frame: pd.DataFrame, series: Sequence[Series], columns: Sequence[str], what: str
 ) -> pd.DataFrame:
-    """One row per (series, tau) with the mean of ``columns`` and the number of runs.
+    """One row per (series, tau) that sums up the scenarios flown there (``point_columns``).
 
-    Rows that fit no series are logged and dropped; several runs at one tau (settings the
-    figure does not tell apart, e.g. two optimizers) are averaged, with a warning.
+    ``<column>`` is the median over the scenarios, ``<column>_p10`` / ``_p90`` the band
+    (``BAND_PERCENTILES``) and ``<column>_paper`` the paper's scenario (``scenario_index`` 0,
+    also every row of a CSV without the column); ``scenarios`` and ``runs`` count what is
+    behind the point. With one scenario per tau all three equal that run's value. Rows that
+    fit no series are logged and dropped; runs of one scenario at one tau are averaged, with
+    a warning (``per_scenario``).
     """
     for column in columns:
         if column not in frame:
@@ -234,27 +336,30 @@ def series_points(
         raise ValueError(f"{what}: the series {[s.label for s in series]} overlap")
     if (claimed == 0).any():
         log.warning("%s: %d ok run(s) fit no series; not plotted", what, int((claimed == 0).sum()))
+    warn_if_several_seeds(frame.loc[claimed > 0], what)
+    numbers = frame[["tau_s", *columns]].apply(pd.to_numeric, errors="coerce")
+    numbers["scenario"] = scenario_keys(frame)
     parts = []
     for s, mask in zip(series, masks, strict=True):
-        rows = frame.loc[mask, ["tau_s", *columns]].apply(pd.to_numeric, errors="coerce")
+        rows = numbers.loc[mask]
         if rows.empty:
             log.warning("%s: no ok runs for series %r", what, s.label)
             continue
-        grouped = rows.groupby("tau_s", sort=True)
-        points = grouped[list(columns)].mean()
-        points["runs"] = grouped.size()
-        repeated = points.index[points["runs"] > 1]
-        if len(repeated):
-            log.warning(
-                "%s: series %r has several runs at tau_s = %s; plotting their mean",
-                what,
-                s.label,
-                ", ".join(f"{t:g}" for t in repeated),
-            )
-        parts.append(points.reset_index().assign(series=s.label))
+        spread = scenario_spread(per_scenario(rows, columns, what, s.label), columns)
+        parts.append(spread.assign(series=s.label))
     if not parts:
-        return pd.DataFrame(columns=["series", "tau_s", *columns, "runs"])
-    return pd.concat(parts, ignore_index=True)[["series", "tau_s", *columns, "runs"]]
+        return pd.DataFrame(columns=point_columns(columns))
+    return pd.concat(parts, ignore_index=True)[point_columns(columns)]
+
+
+def warn_if_several_seeds(frame: pd.DataFrame, what: str) -> None:
+    """Log when the drawn scenarios of ``frame`` come from more than one seed (pooled)."""
+    if SEED_COLUMN not in frame:
+        return
+    drawn = _whole_numbers(frame, SCENARIO_COLUMN) != PAPER_SCENARIO
+    seeds = sorted(_whole_numbers(frame, SEED_COLUMN)[drawn].unique().tolist())
+    if len(seeds) > 1:
+        log.warning("%s: pooling the scenarios of seeds %s into one band", what, seeds)
 
 
 def load_mission(
@@ -315,39 +420,116 @@ def style_tau_axis(ax: Axes, taus: Sequence[float]) -> None:
     ax.grid(True, alpha=0.3)
 
 
+def gaps_text(values: pd.Series, known_gaps: pd.Series | None = None) -> str:
+    """' (failed or missing at τ = 2, 5 s)' for the tau (index) without a value, else ''.
+
+    A tau where ``known_gaps`` (same index) has no value either is left out: said already.
+    """
+    missing = values.isna() if known_gaps is None else values.isna() & known_gaps.notna()
+    gaps = values.index[missing]
+    if not len(gaps):
+        return ""
+    return f" (failed or missing at τ = {', '.join(f'{t:g}' for t in gaps)} s)"
+
+
+def has_spread(points: pd.DataFrame) -> bool:
+    """True if some tau of ``points`` sums up more than one scenario (a band is drawn)."""
+    return "scenarios" in points and bool((points["scenarios"] > 1).any())
+
+
+def plot_series(
+    ax: Axes, rows: pd.DataFrame, label: str, column: str, style: Mapping[str, object]
+) -> list[LegendEntry]:
+    """Draw one series' points (``rows``: one row per plotted tau, tau as the index).
+
+    The median is a line with markers; if some tau has several scenarios, the band of
+    ``BAND_PERCENTILES`` is shaded beneath it and the paper's scenario drawn on top as a thin
+    dashed line with small markers. A tau without a value breaks a line, and its legend
+    entry names it (the paper's line only where the median has a value). Returns the legend
+    entries: (band and median, label), then the paper's.
+    """
+    taus = rows.index.to_numpy(float)
+    median = rows[column]
+    line = ax.plot(
+        taus, median.to_numpy(float), lw=1.5, ms=6, label=label + gaps_text(median), **style
+    )[0]
+    if not has_spread(rows):
+        return [(line, line.get_label())]
+    low, high = (rows[c].to_numpy(float) for c in band_columns(column))
+    band = ax.fill_between(
+        taus, low, high, color=style["color"], alpha=BAND_ALPHA, lw=0, zorder=1.5
+    )
+    band.set_gid(f"band: {label}")
+    paper = rows[paper_column(column)]
+    paper_line = ax.plot(
+        taus,
+        paper.to_numpy(float),
+        ls="--",
+        lw=0.9,
+        ms=3.5,
+        zorder=2.5,
+        label=f"{label} (paper's scenario)" + gaps_text(paper, median),
+        **style,
+    )[0]
+    return [((band, line), line.get_label()), (paper_line, paper_line.get_label())]
+
+
 def plot_vs_tau(
     ax: Axes,
     points: pd.DataFrame,
     series: Sequence[Series],
     panel: Panel,
     taus: Sequence[float] | None = None,
-) -> None:
-    """One line with markers per series, in the order (and colours) of ``series``.
+) -> list[list[LegendEntry]]:
+    """Each series against tau (``plot_series``), in the order (and colours) of ``series``.
 
-    A tau in ``taus`` (default: every plotted tau) without a point breaks the line, and the
-    series' legend entry names it, so a failed run never looks like a measured one.
+    With one scenario per tau that is one line with markers per series; with several, the
+    median line, the 10-90 % band and the paper's scenario. A tau in ``taus`` (default:
+    every plotted tau) without a point breaks the line, and the series' legend entry names
+    it, so a failed run never looks like a measured one. Returns each series' legend
+    entries (``legend_table`` lays them out).
     """
     taus = sorted(set(points["tau_s"]) | set(taus or ()))
+    entries = []
     for i, s in enumerate(series):
-        rows = points[points["series"] == s.label].set_index("tau_s")[panel.column]
-        gaps = [t for t in taus if t not in rows.index or pd.isna(rows.get(t))]
-        label = s.label
-        if gaps:
-            label += f" (failed or missing at τ = {', '.join(f'{t:g}' for t in gaps)} s)"
-        ax.plot(
-            taus,
-            rows.reindex(taus).to_numpy(float),
-            marker=MARKERS[i % len(MARKERS)],
-            color=f"C{i}",
-            lw=1.5,
-            ms=6,
-            label=label,
-        )
+        rows = points[points["series"] == s.label].set_index("tau_s").reindex(taus)
+        style = {"color": f"C{i}", "marker": MARKERS[i % len(MARKERS)]}
+        entries.append(plot_series(ax, rows, s.label, panel.column, style))
     style_tau_axis(ax, taus)
     ax.set_ylabel(panel.ylabel)
     ax.set_title(panel.title)
     if panel.y_from_zero:
         ax.set_ylim(bottom=0)
+    return entries
+
+
+def legend_table(
+    per_series: Sequence[Sequence[LegendEntry]],
+) -> tuple[list[object], list[str], int]:
+    """Handles, labels and column count of a legend with one column per series, or, where a
+    series has a paper's-scenario entry, one row per series (medians left, paper's right;
+    a series without one gets a blank cell)."""
+    if all(len(entries) <= 1 for entries in per_series):
+        flat = [entry for entries in per_series for entry in entries]
+        return [h for h, _ in flat], [t for _, t in flat], max(len(per_series), 1)
+    blank = (Line2D([], [], linestyle="none"), "")
+    cells = [entries[0] for entries in per_series]
+    cells += [entries[1] if len(entries) > 1 else blank for entries in per_series]
+    return [h for h, _ in cells], [t for _, t in cells], 2
+
+
+def spread_caption(points: pd.DataFrame) -> str:
+    """What a band means, for a legend title ('' when no tau has several scenarios)."""
+    if not has_spread(points):
+        return ""
+    counts = points["scenarios"]
+    n = f"{counts.max()}" if counts.min() == counts.max() else f"{counts.min()}-{counts.max()}"
+    low, high = BAND_PERCENTILES
+    return (
+        f"line: median, band: {low:g}-{high:g} % of {n} scenarios per τ "
+        "(the paper's, and others with a random entry point and heading); "
+        "dashed: the paper's scenario (Sec. 5)"
+    )
 
 
 def tau_comparison(
@@ -367,10 +549,21 @@ def tau_comparison(
     frame, taus = load_sweep(results, experiment, fixed, what)
     points = series_points(frame, series, [p.column for p in panels], what)
     fig = Figure(figsize=TWO_PANELS_IN, layout="constrained")
-    axes = fig.subplots(1, len(panels))
-    for ax, panel in zip(np.atleast_1d(axes), panels, strict=True):
-        plot_vs_tau(ax, points, series, panel, taus)
+    axes = np.atleast_1d(fig.subplots(1, len(panels)))
+    entries = [
+        plot_vs_tau(ax, points, series, panel, taus) for ax, panel in zip(axes, panels, strict=True)
+    ]
     fig.suptitle(f"{title}\n{held}; {sims_text(frame)}", fontsize=11)
-    handles, labels = np.atleast_1d(axes)[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=len(series), frameon=False)
-    return FigureOutput(save(fig, out, name), points)
+    handles, labels, ncols = legend_table(entries[0])
+    caption = spread_caption(points)
+    fig.legend(
+        handles,
+        labels,
+        loc="outside lower center",
+        ncols=ncols,
+        frameon=False,
+        fontsize=9 if caption else None,  # two columns of long labels
+        title=caption or None,
+        title_fontsize=9,
+    )
+    return FigureOutput(save(fig, out, name), points, fig)

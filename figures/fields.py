@@ -24,7 +24,7 @@ import shapely
 from matplotlib.figure import Figure
 
 from figures import common
-from figures.baselines import COLOURS, PLANNERS
+from figures.baselines import COLOURS, PLANNERS, planner_bars
 from uavcover.coverage import sweep
 from uavcover.plots import add_geometry
 
@@ -156,21 +156,8 @@ def make(results: Path, out: Path) -> common.FigureOutput:
             fontsize=9,
         )
     ax = fig.add_subplot(grid[rows_of_maps, :])
-    width = 0.8 / max(1, len(planners))
-    xs = np.arange(len(fields))
     pivot = frame.pivot_table(index="region", columns="planner", values="coverage_pct")
-    for m, planner in enumerate(planners):
-        vals = [
-            pivot.loc[f, planner] if f in pivot.index and planner in pivot else np.nan
-            for f in fields
-        ]
-        ax.bar(
-            xs + (m - (len(planners) - 1) / 2) * width,
-            vals,
-            width,
-            color=COLOURS.get(planner, "tab:gray"),
-            label=PLANNERS.get(planner, planner),
-        )
+    xs = planner_bars(ax, pivot, fields, planners)
     # the same for every planner of a field: same battery, camera and area to cover
     bounds = frame.groupby("region")["bound_pct"].max().reindex(fields)
     ax.hlines(

@@ -2,6 +2,12 @@
 
 Held fixed (Sec. 5.3.2): range +-0.3142 rad/s, time constraint (T_f = 420 s), constant
 power. Reads ``results/fig13.csv``.
+
+What is drawn, per series and tau, over the scenarios the sweep flew (``scenario_index``;
+0 is the paper's Sec. 5 entry, the others draw entry point and heading at random): the
+median as a line with markers, the 10th-90th percentile as a shaded band, and the paper's
+scenario on top as a thin dashed line with small markers in the series' colour. With one
+scenario per tau (older results, no ``scenario_index``) it is one line per series.
 """
 
 from __future__ import annotations
@@ -29,7 +35,7 @@ SERIES = (
 
 
 def make(results: Path, out: Path) -> common.FigureOutput:
-    """Write fig13.png/.pdf; return the files and the plotted points."""
+    """Write fig13.png/.pdf; return the files, the plotted points and the figure."""
     return common.tau_comparison(
         results,
         out,

@@ -4,6 +4,13 @@ The time-constraint planner budgets T_f = 420 s while the battery drains at the 
 power, so its missions end early (Sec. 5.3.3); the energy-constraint planner is the second
 series. Held fixed: range +-0.3142 rad/s, decision term, maneuver-dependent power.
 Reads ``results/fig14_15.csv``.
+
+What is drawn, per series and tau, over the scenarios the sweep flew (``scenario_index``;
+0 is the paper's Sec. 5 entry, the others draw entry point and heading at random): the
+median as a line with markers, the 10th-90th percentile as a shaded band, and the paper's
+scenario on top as a thin dashed line with small markers in the series' colour. With one
+scenario per tau (older results, no ``scenario_index``) it is one line per series.
+The dashed grey line is T_f = 420 s.
 """
 
 from __future__ import annotations
@@ -14,6 +21,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # `python figures/fig15.py`
 
+import numpy as np
+import pandas as pd
 from matplotlib.figure import Figure
 
 from figures import common
@@ -30,31 +39,53 @@ SERIES = (
 DURATION = common.Panel("duration_s", "actual mission duration [s]", "", y_from_zero=True)
 
 
+def y_limits(points: pd.DataFrame) -> tuple[float, float]:
+    """Bottom and top of the duration axis [s]: every median, band edge and paper value,
+    and T_f, with a margin; the shortfall below T_f is what matters here."""
+    columns = [DURATION.column, *common.band_columns(DURATION.column)]
+    columns += [common.paper_column(DURATION.column)]
+    values = points.reindex(columns=columns).to_numpy(float).ravel()
+    values = [common.NOMINAL_DURATION_S, *values[np.isfinite(values)]]
+    return max(0.0, 0.8 * min(values)), 1.05 * max(values)
+
+
 def make(results: Path, out: Path) -> common.FigureOutput:
-    """Write fig15.png/.pdf; return the files and the plotted points."""
+    """Write fig15.png/.pdf; return the files, the plotted points and the figure."""
     what = f"{NAME} ({EXPERIMENT}.csv)"
     frame, taus = common.load_sweep(results, EXPERIMENT, FIXED, what)
     points = common.series_points(frame, SERIES, [DURATION.column], what)
     fig = Figure(figsize=common.ONE_PANEL_IN, layout="constrained")
     ax = fig.subplots()
-    common.plot_vs_tau(ax, points, SERIES, DURATION, taus)
-    ax.axhline(
+    entries = common.plot_vs_tau(ax, points, SERIES, DURATION, taus)
+    nominal = ax.axhline(
         common.NOMINAL_DURATION_S,
         color="0.3",
         ls="--",
         lw=1.2,
         label=f"T_f = {common.NOMINAL_DURATION_S:g} s (nominal, constant power)",
     )
-    top = max([common.NOMINAL_DURATION_S, *points[DURATION.column].dropna().tolist()])
-    low = min(points[DURATION.column].dropna().tolist() + [common.NOMINAL_DURATION_S])
-    ax.set_ylim(max(0.0, 0.8 * low), 1.05 * top)  # the shortfall is what matters here
-    ax.legend(loc="lower right", fontsize=9)
+    ax.set_ylim(*y_limits(points))
+    caption = common.spread_caption(points)
+    if caption:  # several scenarios: a legend below, as Figs. 12-14 have
+        handles, labels, ncols = common.legend_table([*entries, [(nominal, nominal.get_label())]])
+        fig.legend(
+            handles,
+            labels,
+            loc="outside lower center",
+            ncols=ncols,
+            frameon=False,
+            fontsize=8,
+            title=caption.replace("; ", ";\n"),
+            title_fontsize=8,
+        )
+    else:
+        ax.legend(loc="lower right", fontsize=9)
     fig.suptitle(
         "Fig. 15: actual mission duration with maneuver-dependent power\n"
         f"{HELD}; {common.sims_text(frame)}",
         fontsize=10,
     )
-    return common.FigureOutput(common.save(fig, out, NAME), points)
+    return common.FigureOutput(common.save(fig, out, NAME), points, fig)
 
 
 def main(argv: Sequence[str] | None = None) -> common.FigureOutput:

@@ -2,6 +2,7 @@
 and the committed report is what those results say."""
 
 import shutil
+import subprocess
 import sys
 
 from conftest import REPO
@@ -13,11 +14,16 @@ from figures import make_all  # noqa: E402
 
 
 def committed_results(tmp_path):
-    """A copy of results/ as a fresh clone has it: the tables and exported files, no runs/."""
+    """A copy of results/ as a fresh clone has it: the files under version control only
+    (the tables and exported paths; no run cache)."""
     out = tmp_path / "results"
     out.mkdir()
-    for path in [*(REPO / "results").glob("*.csv"), *(REPO / "results").glob("*.json")]:
-        shutil.copy2(path, out / path.name)
+    tracked = subprocess.run(
+        ["git", "ls-files", "results"], cwd=REPO, capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert tracked, "results/ has no committed files"
+    for name in tracked:
+        shutil.copy2(REPO / name, out / (REPO / name).name)
     return out
 
 

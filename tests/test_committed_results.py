@@ -30,7 +30,16 @@ FIGURES = [
     "experiment, overrides, where",
     [
         ("fig10_11", ["tau=6"], {"tau_s": 6.0}),
-        ("fig14_15", ["tau=4", "constraint=time"], {"tau_s": 4.0, "constraint": "time"}),
+        (
+            "fig14_15",
+            ["tau=4", "constraint=time"],
+            {"tau_s": 4.0, "constraint": "time", "scenario_index": 0},
+        ),
+        (  # a drawn scenario: its entry comes from the seed alone
+            "fig13",
+            ["tau=5", "cost=decision", "scenario.index=7"],
+            {"tau_s": 5.0, "cost": "decision", "scenario_index": 7},
+        ),
     ],
 )
 def test_a_committed_row_is_reproduced(experiment, overrides, where):

@@ -7,9 +7,10 @@ import sys
 
 import pandas as pd
 import pytest
-from conftest import REPO, run_cli
+from conftest import REPO, compose_config, run_cli
 
 from uavcover.cache import RUN_FILES, RunCache
+from uavcover.config import build_scenario
 
 sys.path.insert(0, str(REPO / "experiments"))
 
@@ -32,7 +33,8 @@ NARROWER = {
 the 13 fields (3 planners x 13 fields = 39 jobs in the full sweep)."""
 CONFIGS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
 
-TINY = ["tau=2,3", "mission.max_steps=2"]
+TINY = ["tau=2,3", "mission.max_steps=2", "scenario.count=1"]
+"""Two tau, two steps, the paper's scenario only (the figures' sweeps fly 30 of each job)."""
 EARLY = 3
 """Exit status of a sweep whose runs stop at mission.max_steps (a warning, files written)."""
 
@@ -58,7 +60,23 @@ def test_every_experiment_config_is_tested():
     assert sorted(EXPERIMENTS) == CONFIGS  # a new conf/experiment/*.yaml needs its count here
 
 
+QUICK = ("fig10_11", "fields")
+"""Experiments flown end to end by ``make test``; the others are ``slow`` (make test-all)."""
+
+
 @pytest.mark.parametrize("experiment", CONFIGS)
+def test_every_experiment_config_composes_and_builds_its_jobs(experiment):
+    # what the sweeper checks before anything flies, for the first job of each config
+    cfg = compose_config([f"experiment={experiment}"])
+    scenario = build_scenario(cfg)
+    assert cfg.experiment_name == experiment and scenario.scenario_index == 0
+    assert cfg.plot is False  # no per-run PNG in the figures' sweeps
+
+
+@pytest.mark.parametrize(
+    "experiment",
+    [e if e in QUICK else pytest.param(e, marks=pytest.mark.slow) for e in CONFIGS],
+)
 def test_every_experiment_runs_end_to_end(tmp_path, experiment):
     proc = sweep(tmp_path, f"experiment={experiment}", *TINY, *NARROWER.get(experiment, []))
     assert proc.returncode == EARLY, proc.stderr[-2000:]
@@ -71,6 +89,28 @@ def test_every_experiment_runs_end_to_end(tmp_path, experiment):
         summary = json.loads((tmp_path / run_dir / "summary.json").read_text())
         assert summary["steps"] == 2 and summary["sim"] == "sixdof"
     assert f"[{experiment}] {2 * EXPERIMENTS[experiment]} ok, 0 failed" in proc.stderr
+
+
+def test_a_sweep_flies_every_scenario_of_every_job(tmp_path):
+    proc = sweep(
+        tmp_path,
+        "experiment=fig13",
+        "tau=2",
+        "mission.max_steps=2",
+        "scenario.count=3",
+        sim="kinematic",
+    )
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
+    frame = read(tmp_path, "fig13")
+    assert len(frame) == 2 * 3  # two costs x three scenarios
+    assert sorted(frame["scenario_index"]) == [0, 0, 1, 1, 2, 2]
+    paper = frame[frame["scenario_index"] == 0]
+    assert (paper["entry_x_m"] == 10.0).all() and (paper["entry_y_m"] == 10.0).all()
+    # both costs fly the same drawn entry of a scenario: the pairs the claims compare
+    entries = frame.groupby("scenario_index")[["entry_x_m", "entry_y_m", "entry_heading_deg"]]
+    assert (entries.nunique() == 1).all().all()
+    drawn = frame.drop_duplicates("scenario_index")[["entry_x_m", "entry_y_m"]]
+    assert len(drawn.drop_duplicates()) == 3  # three different entries
 
 
 def test_a_failing_run_is_recorded_and_the_others_finish(tmp_path):
@@ -114,12 +154,14 @@ def test_sweep_through_submitit_local(tmp_path):
         "experiment=fig13",
         "tau=2",
         "mission.max_steps=2",
+        "scenario.count=2",
         "hydra/launcher=submitit_local",
         sim="kinematic",
     )
     assert proc.returncode == EARLY, proc.stderr[-2000:]
     frame = read(tmp_path, "fig13")
-    assert len(frame) == 2 and set(frame["status"]) == {"ok"}
+    assert len(frame) == 4 and set(frame["status"]) == {"ok"}  # 2 costs x 2 scenarios
+    assert sorted(frame["scenario_index"]) == [0, 0, 1, 1]
 
 
 # -- issue 9: a verified cache, safe concurrency, sweeps that finish, tidy ad-hoc tables ----
@@ -191,7 +233,7 @@ def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, m
 def test_two_sweeps_at_once_on_one_results_folder_give_a_single_sweeps_table(tmp_path):
     """Before: both used the same multirun folder and .rows.jsonl; CSVs were corrupted and
     0-byte trajectories were cached for good. Here both share results_dir and sweep dir."""
-    args = ["experiment=fig13", "tau=2,3", "mission.max_steps=2"]
+    args = ["experiment=fig13", "tau=2,3", "mission.max_steps=2", "scenario.count=1"]
     cmd = [
         sys.executable,
         "-m",

@@ -303,7 +303,8 @@ def _sweep_job(cfg: DictConfig, out_dir: Path) -> dict:
             if not hit:
                 with cache.build(key) as entry:
                     result = fly(scenario, sim)
-                    summary = write_outputs(result, entry, plot=bool(cfg.plot), export=export)
+                    plot = bool(cfg.plot)  # null: no PNG in a sweep unless asked
+                    summary = write_outputs(result, entry, plot=plot, export=export)
             cache.restore(key, out_dir)
         row = {
             "experiment": experiment,
@@ -365,9 +366,10 @@ def _app(cfg: DictConfig) -> dict:
         return _sweep_job(cfg, out_dir)
     try:
         export = export_settings(cfg)
-        check_run_dir(out_dir, output_names(bool(cfg.plot), cfg.sim.kind == "sixdof"))
+        plot = cfg.plot is None or bool(cfg.plot)  # null: a single run draws its PNGs
+        check_run_dir(out_dir, output_names(plot, cfg.sim.kind == "sixdof"))
         result = run_mission_from_config(cfg)
-        summary = write_outputs(result, out_dir, plot=bool(cfg.plot), export=export)
+        summary = write_outputs(result, out_dir, plot=plot, export=export)
     except ParameterError as ex:
         _remove_run_dir(out_dir)
         _fail(str(ex))  # SystemExit passes Hydra's job runner, which would log a traceback

@@ -32,6 +32,7 @@ from .params import (
 from .planners import registry
 from .planners.survey import SurveySettings
 from .regions import Area, check_entry_exit, load_area, region_label
+from .scenarios import draw_entry
 
 _P = PlannerSettings
 _R = RhcSettings
@@ -153,10 +154,22 @@ class SimConf:
 
 
 @dataclass
+class ScenarioConf:
+    """The scenario family (``scenarios.py``): 0 is the mission as configured (the paper's
+    on its square); k >= 1 draws the entry on the region's boundary, heading within +-60 deg
+    of the centroid, from stream k of ``seed``. A sweep with ``count`` > 1 flies scenarios
+    0, ..., count - 1 of every job (as if ``scenario.index=range(0,count)`` were swept)."""
+
+    index: int = 0
+    seed: int = 0
+    count: int = 1  # sweeps only: how many scenarios of each job
+
+
+@dataclass
 class UavcoverConf:
     experiment_name: str = "sweep"  # names results/<experiment_name>.csv of a sweep
     results_dir: str = "results"  # sweeps: per-experiment CSVs and the run cache
-    plot: bool = True  # write mission.png
+    plot: Optional[bool] = None  # mission.png (and tracking.png): null = single runs only
     export_trajectory_tau_s: Optional[float] = None  # copy this run to results/
     export_paths: bool = False  # sweeps: every run's flown path to results/<experiment>_paths.json
     tau: float = _R.tau_s
@@ -178,6 +191,7 @@ class UavcoverConf:
     sim: SimConf = field(default_factory=SimConf)
     planner: PlannerConf = field(default_factory=PlannerConf)
     export: ExportConf = field(default_factory=ExportConf)
+    scenario: ScenarioConf = field(default_factory=ScenarioConf)
 
 
 def register_configs() -> None:
@@ -223,6 +237,19 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     area = load_area(str(c["region"]), str(c.get("no_fly") or ""))
     m = c["mission"]
     entry, exit_xy, sources = _entry_exit(area, m["entry"], m["exit"])
+    index, seed = _scenario(c["scenario"], m["entry"])
+    if index > 0:
+        entry = draw_entry(
+            area.region,
+            area.no_fly,
+            exit_xy,
+            capture_radius_m=_finite(m["capture_radius_m"], "mission.capture_radius_m"),
+            keep_off_m=_finite(m["no_fly_margin_m"], "mission.no_fly_margin_m")
+            + vehicle.speed_m_s / (settings.range_bound_rad_s or vehicle.omega_max_rad_s),
+            seed=seed,
+            index=index,
+        )
+        sources = ((f"scenario {index}'s drawn entry", ""), sources[1])
     check_entry_exit(area.region, area.no_fly, (entry.x_m, entry.y_m), exit_xy, *sources)
     max_steps = m["max_steps"]
     if max_steps is not None:
@@ -249,7 +276,33 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         capture_radius_m=_finite(m["capture_radius_m"], "mission.capture_radius_m"),
         no_fly_margin_m=_finite(m["no_fly_margin_m"], "mission.no_fly_margin_m"),
         max_steps=max_steps,
+        scenario_index=index,
+        scenario_seed=seed,
     )
+
+
+def _count(value, key: str, least: int) -> int:
+    """An integer config value >= ``least``, or ``ParameterError`` naming ``key``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
+        raise ParameterError(f"{key}={value!r}: must be an integer >= {least}")
+    if value < least:
+        raise ParameterError(f"{key}={value!r}: must be an integer >= {least}")
+    return int(value)
+
+
+def _scenario(node: dict, entry_cfg: dict) -> tuple[int, int]:
+    """The scenario's (index, seed), checked; a drawn entry and a set one are exclusive."""
+    index = _count(node["index"], "scenario.index", 0)
+    seed = _count(node["seed"], "scenario.seed", 0)
+    _count(node["count"], "scenario.count", 1)
+    if index > 0:
+        given = [k for k in ("x_m", "y_m", "heading_deg") if entry_cfg[k] is not None]
+        if given:
+            raise ParameterError(
+                f"scenario.index={index}: draws the entry, so mission.entry."
+                f"{given[0]} must stay unset (or use scenario.index=0)"
+            )
+    return index, seed
 
 
 DEFAULT_ENTRY = (

@@ -359,6 +359,8 @@ class Scenario:
     capture_radius_m: float = 50.0
     no_fly_margin_m: float = NO_FLY_MARGIN_M
     max_steps: int | None = None  # None: derived from the budget (``step_limit``)
+    scenario_index: int = 0  # 0: the mission as configured; k >= 1: entry drawn (scenarios.py)
+    scenario_seed: int = 0
 
     def __post_init__(self) -> None:
         _require(

@@ -130,6 +130,7 @@ class MissionResult:
             "exit_distance_m": exit_d,
             "entry_x_m": sc.entry.x_m,
             "entry_y_m": sc.entry.y_m,
+            "entry_heading_deg": math.degrees(sc.entry.psi_rad),
             "exit_x_m": sc.exit_xy[0],
             "exit_y_m": sc.exit_xy[1],
             "origin_lon_deg": None if sc.origin_lonlat is None else sc.origin_lonlat[0],
@@ -163,6 +164,8 @@ class MissionResult:
             "no_fly_violation_m": self.no_fly_violation_m,
             "no_fly_clearance_m": _clearance(sc, x, y),
             "no_fly_margin_m": sc.no_fly_margin_m,
+            "scenario_index": sc.scenario_index,
+            "scenario_seed": sc.scenario_seed,
             "planner": st.planner,
             "wall_time_s": self.wall_time_s,
         }

@@ -42,6 +42,8 @@ CHOICE_COLUMNS = (
 NON_FIGURES = {"region_wkt", "no_fly_wkt", "labels", "wall_time_s"}
 """Summary keys kept out of the tables: the geometry (in the paths export when a figure needs
 it), and the wall time, which differs on every run and would make a re-run rewrite them."""
+SCENARIO_AXIS = "scenario.index"
+"""The axis ``scenario.count`` sweeps: the summary gives the median over it."""
 AD_HOC = "sweep"
 """``experiment_name`` of a sweep that names no experiment: its table is sweep-<time>.csv."""
 STATE = ".uavcover"
@@ -434,6 +436,11 @@ def summary_table(frame: pd.DataFrame, experiment: str, axes: list[str] | None =
     ok = frame[frame["status"] == "ok"].copy()
     lines = [f"[{experiment}] {len(ok)} ok, {len(frame) - len(ok)} failed"]
     axes = [a for a in (axes or []) if a in ok and ok[a].nunique(dropna=False) > 1]
+    aggregate = "first"
+    if SCENARIO_AXIS in axes:  # one column per scenario would not fit: their median
+        axes.remove(SCENARIO_AXIS)
+        aggregate = "median"
+        lines.append(f"(median over {ok[SCENARIO_AXIS].nunique()} scenarios per cell)")
     if not ok.empty:
         if not axes:  # nothing varies: fall back to the formulation columns
             axes = [
@@ -454,7 +461,7 @@ def summary_table(frame: pd.DataFrame, experiment: str, axes: list[str] | None =
             ("coverage_pct", "coverage [%]"),
             ("exit_distance_m", "exit distance [m]"),
         ):
-            table = ok.pivot_table(index=down, columns="series", values=value, aggfunc="first")
+            table = ok.pivot_table(index=down, columns="series", values=value, aggfunc=aggregate)
             table.columns.name = " ".join(across) if across else None
             lines += [f"{name}:", table.round(1).to_string()]
     for _, r in frame[frame["status"] != "ok"].iterrows():

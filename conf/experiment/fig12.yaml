@@ -11,6 +11,8 @@ defaults:
 
 experiment_name: fig12
 plot: false
+scenario:
+  count: 30  # scenario 0 is the paper's (Sec. 5); 1-29 draw the entry (uavcover/scenarios.py)
 
 hydra:
   sweep:

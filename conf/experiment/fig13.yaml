@@ -9,6 +9,8 @@ defaults:
 
 experiment_name: fig13
 plot: false
+scenario:
+  count: 30  # scenario 0 is the paper's (Sec. 5); 1-29 draw the entry (uavcover/scenarios.py)
 turn_rates:
   bound_rad_s: 0.3142
 

@@ -53,6 +53,7 @@ class UavcoverSweeper(BasicSweeper):
         started = time.time()
         parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
         overrides = parser.parse_overrides([*self._parse_config(), *arguments])
+        overrides += parser.parse_overrides(self.scenario_axis(overrides))
         jobs = [list(j) for batch in self.split_arguments(overrides, None) for j in batch]
         swept = list(dict.fromkeys(o.key_or_group for o in overrides if o.is_sweep_override()))
         self.validate_jobs(jobs)  # raises before anything is written
@@ -109,6 +110,18 @@ class UavcoverSweeper(BasicSweeper):
         finally:
             dir_lock.release()
         return []
+
+    def scenario_axis(self, overrides) -> list[str]:
+        """``scenario.index=range(0,N)`` when ``scenario.count`` = N > 1 and the index is
+        not swept already: every job flies scenarios 0, ..., N - 1 (uavcover/scenarios.py)."""
+        from uavcover.params import ParameterError
+
+        count = self.config.scenario.count
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise ParameterError(f"scenario.count={count!r}: must be an integer >= 1")
+        if count == 1 or any(o.key_or_group == "scenario.index" for o in overrides):
+            return []
+        return [f"scenario.index=range(0,{count})"]
 
     # -- validation ---------------------------------------------------------------------
 
