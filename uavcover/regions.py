@@ -1,8 +1,10 @@
-"""Survey regions: WKT in local metres, or GeoJSON in WGS84 lon/lat (RFC 7946) via pyproj.
+"""Survey regions: WKT in local metres, or a region file (GeoJSON in WGS84 lon/lat, RFC 7946;
+KML, Shapefile or GeoPackage through :mod:`.region_files`) projected with pyproj.
 
-A GeoJSON region is projected to local metres about its own centroid (an azimuthal
-equidistant projection, whose distances are true from the origin: under 1 mm of error at
-1 km) and outputs are projected back. In the file:
+Every file's features go through one path, :func:`area_from_features`. A file's region is
+projected to local metres about its own centroid (an azimuthal equidistant projection,
+whose distances are true from the origin: under 1 mm of error at 1 km) and outputs are
+projected back. In the file:
 
 - Polygon / MultiPolygon features are the area to cover; their interior rings are areas
   that need no coverage (a lake) but may be overflown;
@@ -11,8 +13,10 @@ equidistant projection, whose distances are true from the origin: under 1 mm of 
 - optional Point features with ``"role": "entry"`` (and ``"heading_deg"``, clockwise from
   north) or ``"role": "exit"`` give the mission's entry and exit.
 
-A legacy ``"crs"`` member (``{"type": "name", "properties": {"name": "EPSG:32633"}}``) is
-honoured for projected files; projected coordinates without one are refused.
+A legacy GeoJSON ``"crs"`` member (``{"type": "name", "properties": {"name": "EPSG:32633"}}``)
+is honoured for projected files; projected coordinates without one are refused. The other
+formats carry their CRS (KML: WGS84; a Shapefile's ``.prj``; a GeoPackage's SRS); a file
+without one is refused.
 """
 
 from __future__ import annotations
@@ -97,6 +101,13 @@ def is_geojson_path(text: str) -> bool:
     return str(text).strip().lower().endswith(GEOJSON_SUFFIXES)
 
 
+def is_region_file(text: str) -> bool:
+    """True for a path ``region=`` reads as a file: GeoJSON, or a format GDAL reads."""
+    from .region_files import is_ogr_path
+
+    return is_geojson_path(text) or is_ogr_path(text)
+
+
 def named_regions() -> list[str]:
     """Names ``region=`` accepts besides paths and WKT: ``paper_square``, the shipped
     examples, then the shipped fields."""
@@ -126,18 +137,28 @@ def region_label(text: str) -> str:
     text = str(text).strip()
     if text in named_regions():
         return text
-    return Path(text).stem if is_geojson_path(text) else "wkt"
+    return Path(text).stem if is_region_file(text) else "wkt"
 
 
 def load_area(text: str, no_fly_wkt: str = "", field: str = "region") -> Area:
-    """The area for the ``region`` key: a name, a GeoJSON path, or WKT in local metres."""
+    """The area for the ``region`` key: a name, a region file (GeoJSON, KML, KMZ,
+    Shapefile, zipped Shapefile, GeoPackage), or WKT in local metres."""
+    from .region_files import FORMATS, is_ogr_path
+
     text = resolve(text)
     if is_geojson_path(text):
         return load_geojson(Path(text), field)
+    if is_ogr_path(text):
+        return load_region_file(Path(text), field)
     if text.isidentifier():
         raise ParameterError(
             f"{field}={text!r}: unknown region; allowed: a WKT polygon in metres, a .geojson "
-            f"path, or one of {', '.join(named_regions())}"
+            f"path, {FORMATS}, or one of {', '.join(named_regions())}"
+        )
+    if _looks_like_path(text):
+        raise ParameterError(
+            f"{field}={text!r}: not a region file this reads; allowed: GeoJSON (.geojson, "
+            f".json), {FORMATS}, a name, or a WKT polygon in metres"
         )
     region = parse_region(text, field)
     no_fly = parse_region(no_fly_wkt, "no_fly") if no_fly_wkt else shapely.MultiPolygon()
@@ -154,31 +175,64 @@ def load_geojson(path: Path, field: str = "region") -> Area:
         doc = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, ValueError) as ex:
         raise ParameterError(f"{field}={str(path)!r}: not valid JSON ({ex})") from None
-    features = _features(doc, path, field)
-    areas, zones, points = [], [], {}
-    for i, feat in enumerate(features):
-        props = feat.get("properties") or {}
+    features = []
+    for i, feat in enumerate(_features(doc, path, field)):
         try:
             geom = shape(feat["geometry"])
         except Exception:
             raise ParameterError(
                 f"{field}={str(path)!r}: feature {i} has no valid geometry"
             ) from None
+        features.append((f"feature {i}", geom, feat.get("properties") or {}))
+    polygons = [g for _, g, _ in features if g.geom_type in ("Polygon", "MultiPolygon")]
+    return area_from_features(features, lambda: _crs(doc, polygons, path, field), path, field)
+
+
+def load_region_file(path: Path, field: str = "region") -> Area:
+    """Read a KML, KMZ, Shapefile (or zipped one) or GeoPackage region through GDAL
+    (:mod:`.region_files`), then project it as a GeoJSON file is."""
+    from .region_files import read_features
+
+    features, crs = read_features(path, field)
+    return area_from_features(features, lambda: crs, path, field)
+
+
+def area_from_features(features, crs, path: Path, field: str = "region") -> Area:
+    """The ``Area`` of a region file's features, whatever the format: the one projection path.
+
+    Parameters
+    ----------
+    features : (label, shapely geometry in the file's CRS, properties) per feature; labels
+        name the feature in messages (``"feature 3"``).
+    crs : a function returning the file's CRS (``"EPSG:4326"`` for lon/lat degrees, else
+        anything pyproj reads), called once the polygons are known to exist.
+    path, field : the file and the config key it came from, for messages.
+
+    Returns
+    -------
+    The region to cover in local metres (x = north, y = east, about the centroid of its
+    polygons), no-fly zones taken out, and the entry (x, y [m], heading [rad] or None) and
+    exit (x, y [m]) the file's Points give. ``ParameterError`` naming ``field`` on a feature
+    that is neither a polygon nor an entry/exit Point, a file with nothing to cover, or an
+    invalid polygon.
+    """
+    areas, zones, points = [], [], {}
+    for label, geom, props in features:
         if geom.geom_type == "Point":
             role = str(props.get("role", "")).lower()
             if role in ("entry", "exit"):
-                heading = _number(props, "heading_deg", f"{field}={str(path)!r}: feature {i}")
+                heading = _number(props, "heading_deg", f"{field}={str(path)!r}: {label}")
                 points[role] = (geom, heading)
             continue
         if geom.geom_type not in ("Polygon", "MultiPolygon"):
             raise ParameterError(
-                f"{field}={str(path)!r}: feature {i} is a {geom.geom_type}; "
+                f"{field}={str(path)!r}: {label} is a {geom.geom_type}; "
                 "allowed: Polygon, MultiPolygon (and entry/exit Points)"
             )
         (zones if _truthy(props.get("no_fly")) else areas).append(geom)
     if not areas:
         raise ParameterError(f"{field}={str(path)!r}: no Polygon or MultiPolygon to cover")
-    crs = _crs(doc, areas, path, field)
+    crs = crs()
     if crs == "EPSG:4326":  # one side of the antimeridian, so the centroid is the field's
         shift = _longitude_shift(areas + zones + [p for p, _ in points.values()], path, field)
         areas, zones = [shift(g) for g in areas], [shift(g) for g in zones]
@@ -353,6 +407,11 @@ def _longitude_shift(geoms: list[BaseGeometry], path: Path, field: str):
         return shapely.transform(g, f)
 
     return shift
+
+
+def _looks_like_path(text: str) -> bool:
+    """A value with a file ending and no WKT brackets (``field.dxf``), not WKT."""
+    return "(" not in text and bool(Path(text).suffix) and Path(text).suffix[1:].isalnum()
 
 
 def _truthy(value) -> bool:
