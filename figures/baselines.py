@@ -92,12 +92,9 @@ def make(results: Path, out: Path) -> common.FigureOutput:
             x, y = traj["x_m"].to_numpy(), traj["y_m"].to_numpy()
             zones = shapely.from_wkt(summary["no_fly_wkt"]) if summary.get("no_fly_wkt") else None
             exit_xy = (summary["exit_x_m"], summary["exit_y_m"])
-            if pd.notna(summary.get("origin_lat_deg")):  # geographic: draw north up
-                area, zones = (
-                    None if g is None else shapely.transform(g, lambda c: c[:, ::-1])
-                    for g in (area, zones)
-                )
-                x, y, exit_xy = y, x, exit_xy[::-1]
+            # every region north up, the WKT ones too (local x = north, y = east)
+            area, zones = common.geometry_to_map(area), common.geometry_to_map(zones)
+            (x, y), exit_xy = common.to_map(x, y), common.to_map(*exit_xy)
             seen = sweep(x, y, float(summary["camera_radius_m"])).intersection(area)
             add_geometry(ax, area, facecolor="tab:red", alpha=0.55, edgecolor="black", lw=1.0)
             add_geometry(ax, seen, facecolor="white", alpha=1.0, edgecolor="none")
@@ -143,8 +140,8 @@ def make(results: Path, out: Path) -> common.FigureOutput:
             ax.legend(fontsize=9, loc="lower right")
     fig.suptitle(
         "Survey planners under the same battery: energy constraint, maneuver power, 6-DOF, "
-        "±0.3142 rad/s\ncovered area shaded, uncovered red, no-fly zone hatched; the example "
-        "fields are drawn north up",
+        "±0.3142 rad/s\ncovered area shaded, uncovered red, no-fly zone hatched; all "
+        "maps are north up (east right)",
         fontsize=12,
     )
     data = frame[

@@ -3,6 +3,7 @@
 Every script reads only ``results/`` (the sweep CSVs and the tau = 6 s trajectory of
 Figs. 10-11); rows whose ``status`` is not ``ok`` are skipped with a logged warning.
 Figures are drawn on ``matplotlib.figure.Figure`` directly, so no pyplot state is kept.
+Maps are north up (``to_map``, ``geometry_to_map``: local x = north, y = east).
 
 A sweep may fly several scenarios per job (column ``scenario_index``: 0 is the paper's Sec. 5
 mission, 1..N-1 drew their entry point and heading at random; a CSV without the column is
@@ -34,6 +35,17 @@ from uavcover.params import (
     PAPER_SQUARE_SIDE_M,
     PlannerSettings,
     Vehicle,
+)
+
+# Every map of figures/ is north up through mission.png's helpers, re-exported here: local
+# (x north, y east) metres are drawn east to the right, north up (to_map for coordinates,
+# geometry_to_map for shapely geometries, style_map for aspect and labels): one convention.
+from uavcover.plots import (  # noqa: F401
+    MAP_XLABEL,
+    MAP_YLABEL,
+    geometry_to_map,
+    style_map,
+    to_map,
 )
 
 log = logging.getLogger("figures")

@@ -101,22 +101,17 @@ def best_runs(frame: pd.DataFrame) -> dict[str, pd.Series]:
 
 
 def _draw_field(ax, row: pd.Series, run: dict | None, summary: pd.Series) -> None:
-    """One field north up (east right): the field, its no-fly zones and, given a run, the
-    flown path, its covered area, the entry and the exit."""
+    """One field north up (east right, ``common.to_map``, whatever the region's source): the
+    field, its no-fly zones and, given a run, the flown path, its covered area, the entry
+    and the exit."""
     area = shapely.from_wkt(summary["region_wkt"])
     zones = shapely.from_wkt(summary["no_fly_wkt"]) if summary.get("no_fly_wkt") else None
-    north_up = pd.notna(row.get("origin_lat_deg"))  # geographic: x = north, y = east
-
-    def flip(g):
-        return g if g is None or not north_up else shapely.transform(g, lambda c: c[:, ::-1])
-
-    area, zones = flip(area), flip(zones)
+    area, zones = common.geometry_to_map(area), common.geometry_to_map(zones)
     add_geometry(ax, area, facecolor="0.92", edgecolor="black", lw=0.8)
     if run is not None:
         x, y = np.asarray(run["x_m"], float), np.asarray(run["y_m"], float)
-        exit_xy = (float(row["exit_x_m"]), float(row["exit_y_m"]))
-        if north_up:
-            x, y, exit_xy = y, x, exit_xy[::-1]
+        x, y = common.to_map(x, y)
+        exit_xy = common.to_map(float(row["exit_x_m"]), float(row["exit_y_m"]))
         seen = sweep(x, y, float(row["camera_radius_m"])).intersection(area)
         add_geometry(ax, seen, facecolor=COLOURS.get(row["planner"], "tab:gray"), alpha=0.4, lw=0)
         ax.plot(x, y, color="navy", lw=0.4)

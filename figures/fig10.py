@@ -4,7 +4,10 @@
 Reads ``results/fig10_11_tau6_trajectory.csv`` and ``results/fig10_11_tau6_summary.json``.
 The covered area is the flown path buffered by the camera radius, clipped to the region
 (docs/reproduction.md, reading 10); the planned path is drawn step by step, each piece
-starting from the flown state it was planned from.
+starting from the flown state it was planned from. Drawn north up, as every map
+(``common.to_map``: local x = north up, y = east right): on the paper's square the entry
+(10, 10) is the south-west corner and the exit (10, 783.36) the south-east one, so the
+picture is the paper's Fig. 10 transposed (the paper drew x to the right).
 """
 
 from __future__ import annotations
@@ -94,22 +97,24 @@ def make(results: Path, out: Path) -> common.FigureOutput:
 
     fig = Figure(figsize=(11.0, 7.0), layout="constrained")
     ax_path, ax_cov = fig.subplots(1, 2)
+    to_map, on_map = common.to_map, common.geometry_to_map  # north up: east right, north up
+    east, north = to_map(xy[:, 0], xy[:, 1])
     px, py = planned_path(frame)
-    ax_path.plot(px, py, "--", color="tab:orange", lw=1.3, zorder=3, label="planned path (3-DOF)")
-    ax_path.plot(xy[:, 0], xy[:, 1], color="tab:blue", lw=1.0, label=f"flown path ({flown_name})")
-    add_geometry(ax_cov, covered, **COVERED)
-    add_geometry(ax_cov, uncovered, **UNCOVERED)
-    ax_cov.plot(xy[:, 0], xy[:, 1], color="navy", lw=0.6)
+    ax_path.plot(
+        *to_map(px, py), "--", color="tab:orange", lw=1.3, zorder=3, label="planned path (3-DOF)"
+    )
+    ax_path.plot(east, north, color="tab:blue", lw=1.0, label=f"flown path ({flown_name})")
+    add_geometry(ax_cov, on_map(covered), **COVERED)
+    add_geometry(ax_cov, on_map(uncovered), **UNCOVERED)
+    ax_cov.plot(east, north, color="navy", lw=0.6)
     for ax in (ax_path, ax_cov):
-        add_geometry(ax, region, facecolor="none", edgecolor="black", lw=1.2)
-        ax.plot(*xy[0], **ENTRY, label="entry")
-        ax.plot(*exit_pt, **EXIT, label="exit")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-    ax_path.set_title("(a) planned vs flown path")
+        add_geometry(ax, on_map(region), facecolor="none", edgecolor="black", lw=1.2)
+        ax.plot(east[0], north[0], **ENTRY, label="entry")
+        ax.plot(*to_map(*exit_pt), **EXIT, label="exit")
+        common.style_map(ax)
+    ax_path.set_title("(a) planned vs flown path, north up")
     ax_cov.set_title(f"(b) area covered: {pct:.1f} % of the region")
-    xmin, ymin, xmax, ymax = region.union(LineString(xy)).bounds
+    xmin, ymin, xmax, ymax = on_map(region.union(LineString(xy))).bounds
     pad = 0.04 * max(xmax - xmin, ymax - ymin)
     for ax in (ax_path, ax_cov):
         ax.set_xlim(xmin - pad, xmax + pad)

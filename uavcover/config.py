@@ -69,9 +69,9 @@ class BatteryConf:
 
 @dataclass
 class EntryConf:
-    """null = from the region file's entry Point, else the region's corner nearest its
-    bounding box's lower-left, heading for the centroid: (10, 10) at 45 deg on the paper's
-    square (Sec. 5)."""
+    """null = from the region file's entry Point, else the region's vertex nearest its
+    bounding box's south-west corner (min x = south, min y = west), heading for the
+    centroid: (10, 10) at 45 deg on the paper's square (Sec. 5)."""
 
     x_m: Optional[float] = None
     y_m: Optional[float] = None
@@ -80,8 +80,9 @@ class EntryConf:
 
 @dataclass
 class ExitConf:
-    """null = from the region file's exit Point, else the region's corner nearest its
-    bounding box's upper-left: (10, 783.36) on the paper's square (Sec. 5)."""
+    """null = from the region file's exit Point, else the region's vertex nearest its
+    bounding box's south-east corner (min x = south, max y = east): (10, 783.36) on the
+    paper's square (Sec. 5)."""
 
     x_m: Optional[float] = None
     y_m: Optional[float] = None

@@ -1,4 +1,8 @@
-"""Mission pictures (outside the pure core): Fig. 10's planned vs flown path and coverage."""
+"""Mission pictures (outside the pure core): Fig. 10's planned vs flown path and coverage.
+
+Every map is drawn north up: the local frame is x = north, y = east, so a map plots y to the
+right and x up (:func:`to_map`, :func:`geometry_to_map`); figures/ uses the same helpers.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.patches import PathPatch  # noqa: E402
 from matplotlib.path import Path as MplPath  # noqa: E402
 from shapely.geometry.base import BaseGeometry  # noqa: E402
@@ -38,6 +43,112 @@ def add_geometry(ax, geom: BaseGeometry, **style) -> None:
         ax.add_patch(PathPatch(MplPath(np.concatenate(verts), codes), **style))
 
 
+MAP_XLABEL = "y (east) [m]"
+MAP_YLABEL = "x (north) [m]"
+"""Axis labels of every map: the local frame is x = north, y = east (as the exports and
+eq. (1)), drawn north up, so the horizontal axis is y and the vertical one x."""
+
+
+def to_map(x, y):
+    """Local (x north, y east) coordinates [m] as map (horizontal, vertical) = (east, north).
+
+    The one coordinate convention of the pictures (mission.png and figures/): a swap, not a
+    mirror, so headings read as on a compass (0 = north = up, 90 deg = east = right).
+
+    Parameters
+    ----------
+    x, y : north and east [m], scalars or arrays.
+
+    Returns
+    -------
+    (east, north) [m]: what to plot on the horizontal and vertical axes.
+    """
+    return y, x
+
+
+def geometry_to_map(geom: BaseGeometry | None) -> BaseGeometry | None:
+    """A shapely geometry in local (x north, y east) metres as map (east, north) metres;
+    ``None`` stays ``None``. The geometry counterpart of :func:`to_map`."""
+    if geom is None:
+        return None
+    import shapely
+
+    return shapely.transform(geom, lambda c: c[:, ::-1])
+
+
+def style_map(ax, labels: bool = True) -> None:
+    """Equal aspect, and the east/north axis labels (``MAP_XLABEL``, ``MAP_YLABEL``)."""
+    ax.set_aspect("equal")
+    if labels:
+        ax.set_xlabel(MAP_XLABEL)
+        ax.set_ylabel(MAP_YLABEL)
+
+
+def mission_figure(
+    frame: pd.DataFrame,
+    region: BaseGeometry,
+    covered: BaseGeometry,
+    uncovered: BaseGeometry,
+    exit_xy: tuple[float, float],
+    title: str,
+    planned: bool = False,
+    no_fly: BaseGeometry | None = None,
+    reference: np.ndarray | None = None,
+) -> Figure:
+    """mission.png's figure, north up: the path over the region (a), covered vs uncovered
+    area (b).
+
+    Every input is in local metres (x = north, y = east: ``frame``'s ``x_m``/``y_m`` and
+    ``x_plan_m``/``y_plan_m`` columns, the geometries, ``exit_xy`` and the ``reference``
+    path's columns); each is drawn through :func:`to_map`, east to the right, north up.
+    """
+    region, covered, uncovered, no_fly = map(geometry_to_map, (region, covered, uncovered, no_fly))
+    east, north = to_map(frame["x_m"].to_numpy(float), frame["y_m"].to_numpy(float))
+    fig = Figure(figsize=(12, 6), layout="constrained")
+    ax_path, ax_cov = fig.subplots(1, 2)
+    for ax in (ax_path, ax_cov):
+        add_geometry(ax, region, facecolor="none", edgecolor="black", lw=1.2)
+        ax.plot(east[0], north[0], "g^", ms=9, label="entry")
+        ax.plot(*to_map(*exit_xy), "rs", ms=9, label="exit")
+        style_map(ax)
+    if planned and "x_plan_m" in frame:
+        ax_path.plot(
+            *to_map(frame["x_plan_m"].to_numpy(float), frame["y_plan_m"].to_numpy(float)),
+            "--",
+            color="tab:orange",
+            lw=1.2,
+            label="planned (3-DOF)",
+        )
+    if no_fly is not None and not no_fly.is_empty:
+        for ax in (ax_path, ax_cov):
+            add_geometry(ax, no_fly, facecolor="none", edgecolor="black", hatch="xx", lw=1.0)
+        ax_path.plot([], [], "s", mfc="none", mec="black", label="no-fly zone")
+    if reference is not None:
+        ax_path.plot(
+            *to_map(reference[:, 0], reference[:, 1]),
+            ":",
+            color="gray",
+            lw=1.0,
+            label="survey path",
+        )
+    ax_path.plot(
+        east, north, color="tab:blue", lw=1.0, label="flown (6-DOF)" if planned else "flown"
+    )
+    ax_path.set_title("(a) path, north up")
+    ax_path.legend(loc="upper right", fontsize=8)
+    add_geometry(ax_cov, covered, facecolor="tab:blue", alpha=0.35, edgecolor="none")
+    # slivers under 1 m^2 (where two swaths exactly touch) are invisible and only add noise
+    visible = [p for p in _polygons(uncovered) if p.area >= 1.0]
+    for poly in visible:
+        add_geometry(ax_cov, poly, facecolor="tab:red", alpha=0.8, edgecolor="darkred", lw=0.5)
+    ax_cov.plot(east, north, color="navy", lw=0.5)
+    ax_cov.set_title("(b) covered (blue) and uncovered (red) area")
+    for ax in (ax_path, ax_cov):
+        ax.autoscale_view()
+    fig.suptitle(title)
+    return fig
+
+
 def plot_mission(
     frame: pd.DataFrame,
     region: BaseGeometry,
@@ -49,74 +160,18 @@ def plot_mission(
     planned: bool = False,
     no_fly: BaseGeometry | None = None,
     reference: np.ndarray | None = None,
-    north_up: bool = False,
+    north_up: bool = True,
 ) -> None:
-    """Write mission.png: the path over the region (a), covered vs uncovered area (b).
+    """Write mission.png (:func:`mission_figure`, 110 dpi).
 
-    ``north_up`` draws a geographic region as a map (east right, north up): the local frame
-    is x = north, y = east, so its axes are swapped rather than mirrored.
+    ``north_up`` is kept for callers only: every region, WKT ones included, is drawn north
+    up, since the exports place every local frame with x = north.
     """
-    xlabel, ylabel = "x [m]", "y [m]"
-    if north_up:
-        import shapely
-
-        def flip(g):
-            return None if g is None else shapely.transform(g, lambda c: c[:, ::-1])
-
-        region, covered, uncovered, no_fly = (flip(g) for g in (region, covered, uncovered, no_fly))
-        frame = frame.rename(
-            columns={"x_m": "y_m", "y_m": "x_m", "x_plan_m": "y_plan_m", "y_plan_m": "x_plan_m"}
-        )
-        exit_xy = (exit_xy[1], exit_xy[0])
-        reference = None if reference is None else reference[:, ::-1]
-        xlabel, ylabel = "east [m]", "north [m]"
-    fig, axes = plt.subplots(1, 2, figsize=(12, 6), constrained_layout=True)
-    ax_path, ax_cov = axes
-    for ax in axes:
-        add_geometry(ax, region, facecolor="none", edgecolor="black", lw=1.2)
-        ax.plot(frame["x_m"].iloc[0], frame["y_m"].iloc[0], "g^", ms=9, label="entry")
-        ax.plot(*exit_xy, "rs", ms=9, label="exit")
-        ax.set_aspect("equal")
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel(ylabel)
-    if planned and "x_plan_m" in frame:
-        ax_path.plot(
-            frame["x_plan_m"],
-            frame["y_plan_m"],
-            "--",
-            color="tab:orange",
-            lw=1.2,
-            label="planned (3-DOF)",
-        )
-    if no_fly is not None and not no_fly.is_empty:
-        for ax in axes:
-            add_geometry(ax, no_fly, facecolor="none", edgecolor="black", hatch="xx", lw=1.0)
-        ax_path.plot([], [], "s", mfc="none", mec="black", label="no-fly zone")
-    if reference is not None:
-        ax_path.plot(
-            reference[:, 0], reference[:, 1], ":", color="gray", lw=1.0, label="survey path"
-        )
-    ax_path.plot(
-        frame["x_m"],
-        frame["y_m"],
-        color="tab:blue",
-        lw=1.0,
-        label="flown (6-DOF)" if planned else "flown",
+    del north_up  # one convention for every region
+    fig = mission_figure(
+        frame, region, covered, uncovered, exit_xy, title, planned, no_fly, reference
     )
-    ax_path.set_title("(a) path")
-    ax_path.legend(loc="upper right", fontsize=8)
-    add_geometry(ax_cov, covered, facecolor="tab:blue", alpha=0.35, edgecolor="none")
-    # slivers under 1 m^2 (where two swaths exactly touch) are invisible and only add noise
-    visible = [p for p in _polygons(uncovered) if p.area >= 1.0]
-    for poly in visible:
-        add_geometry(ax_cov, poly, facecolor="tab:red", alpha=0.8, edgecolor="darkred", lw=0.5)
-    ax_cov.plot(frame["x_m"], frame["y_m"], color="navy", lw=0.5)
-    ax_cov.set_title("(b) covered (blue) and uncovered (red) area")
-    for ax in axes:
-        ax.autoscale_view()
-    fig.suptitle(title)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def plot_tracking(frame: pd.DataFrame, summary: dict, path: Path) -> None:
