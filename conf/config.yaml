@@ -1,6 +1,8 @@
 # uavcover: one mission of the paper's planner (Gramajo & Shankar 2017, Section 5).
 # Numbers default from uavcover/params.py (the schema); this file picks the options.
-# `uavcover --cfg job` prints every key.
+# `uavcover --help` describes the command, its groups and examples and lists every key with
+# its unit (conf/hydra/help/uavcover.yaml); `uavcover --cfg job` prints every key with its
+# value, unit and meaning as comments (both from the docstrings of uavcover/config.py).
 defaults:
   - schema
   - turn_rates: range
@@ -16,6 +18,7 @@ defaults:
   # Hydra's joblib launcher, one worker per core (hydra.launcher.n_jobs=-1)
   - override hydra/sweeper: uavcover
   - override hydra/launcher: joblib
+  - override hydra/help: uavcover
 
 hydra:
   job:

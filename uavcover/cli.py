@@ -2,11 +2,18 @@
 
 Bad input (an unknown option, a value out of range, a bad region) ends with one line on
 stderr naming the field and what is allowed, exit status 2, and no result files.
+
+``--help`` is conf/hydra/help/uavcover.yaml: a description, the config groups, examples and
+every key with its value, unit and meaning; ``--cfg job`` (and ``--cfg all``) print Hydra's
+YAML with each key's unit and meaning as a trailing comment. Both come from the docstrings
+of the structured config (:mod:`.keyhelp`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import json
 import logging
 import os
@@ -460,14 +467,37 @@ def _parse_reason(message: str) -> str:
     return lines[-1] if lines else "syntax error"
 
 
+def _shows_config(args: list[str]) -> bool:
+    """True when Hydra is asked to print the config (``--cfg``/``-c``, any type)."""
+    return any(a in ("--cfg", "-c") or a.startswith("--cfg=") for a in args)
+
+
+def _app_with_annotated_config() -> None:
+    """Run Hydra's ``--cfg`` printing, each key's unit and meaning appended as a comment."""
+    from .keyhelp import annotate_yaml
+
+    out = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(out):
+            _app()
+    finally:
+        sys.stdout.write(annotate_yaml(out.getvalue()))
+
+
 def main(argv: list[str] | None = None) -> None:
     """Console entry point: run the Hydra app; bad input exits 2 with one line."""
+    from .keyhelp import register_resolver
+
     register_configs()
+    register_resolver()  # ${uavcover_keys:} of the --help template
     os.environ["HYDRA_FULL_ERROR"] = "1"  # let errors reach us instead of Hydra's printer
     if argv is not None:
         sys.argv = [sys.argv[0], *argv]
     try:
-        _app()
+        if _shows_config(sys.argv[1:]):
+            _app_with_annotated_config()
+        else:
+            _app()
     except ParameterError as ex:
         _fail(str(ex))
     except (

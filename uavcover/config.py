@@ -43,6 +43,23 @@ _optional = optional_finite
 
 @dataclass
 class VehicleConf:
+    """The ``vehicle`` keys: the fixed-wing UAV (Table 1, the 1/10-scale Navion's airframe).
+
+    Attributes
+    ----------
+    speed_m_s : [m/s] constant airspeed v (Table 1's 14.2405, from 598,100 m^2 / (2 r 420 s)).
+    n_max : [-] largest load factor in a sustained turn; sets eq. (3)'s turn-rate bound.
+    oswald_e : [-] Oswald efficiency e of eq. (14)'s induced drag.
+    mass_kg : [kg] mass m of the airframe (the polar's weight, the 6-DOF's mass).
+    wing_area_m2 : [m^2] wing area S (the polar and the 6-DOF airframe).
+    span_m : [m] wing span b (aspect ratio b^2 / S).
+    cd0 : [-] zero-lift drag coefficient of the polar (power.law=polar|airframe).
+    air_density_kg_m3 : [kg/m^3] air density rho (ISA at 121.92 m).
+    level_power_w : [W] straight-and-level power at speed_m_s, which power.law=simplified|polar
+        scale with the load factor; with the battery it sets the endurance (420 s by default).
+    propeller_efficiency : [-] thrust power over shaft power (power.law=airframe only).
+    """
+
     speed_m_s: float = Vehicle.speed_m_s
     n_max: float = Vehicle.n_max
     oswald_e: float = Vehicle.oswald_e
@@ -51,17 +68,35 @@ class VehicleConf:
     span_m: float = Vehicle.span_m
     cd0: float = Vehicle.cd0
     air_density_kg_m3: float = Vehicle.air_density_kg_m3
-    level_power_w: float = Vehicle.level_power_w  # power.law=simplified|polar, at speed_m_s
-    propeller_efficiency: float = Vehicle.propeller_efficiency  # power.law=airframe
+    level_power_w: float = Vehicle.level_power_w
+    propeller_efficiency: float = Vehicle.propeller_efficiency
 
 
 @dataclass
 class SensorConf:
+    """The ``sensor`` keys: a nadir camera with a circular footprint (Table 1).
+
+    Attributes
+    ----------
+    radius_m : [m] radius r of the footprint on the ground; the swept width is 2 r.
+    """
+
     radius_m: float = Sensor.radius_m
 
 
 @dataclass
 class BatteryConf:
+    """The ``battery`` keys (Table 1). The endurance is derived, not a key: usable energy
+    capacity_mah / 1000 x 3600 x voltage_v x motor_efficiency [J] over the level power
+    [W], 79,120.8 J / 188.38 W = 420 s by default (double the capacity, double the time).
+
+    Attributes
+    ----------
+    capacity_mah : [mAh] electric charge of the battery.
+    voltage_v : [V] nominal voltage.
+    motor_efficiency : [-] fraction of the battery's energy delivered as propulsive power.
+    """
+
     capacity_mah: float = Battery.capacity_mah
     voltage_v: float = Battery.voltage_v
     motor_efficiency: float = Battery.motor_efficiency
@@ -69,9 +104,17 @@ class BatteryConf:
 
 @dataclass
 class EntryConf:
-    """null = from the region file's entry Point, else the region's vertex nearest its
-    bounding box's south-west corner (min x = south, min y = west), heading for the
-    centroid: (10, 10) at 45 deg on the paper's square (Sec. 5)."""
+    """The ``mission.entry`` keys. null = from the region file's entry Point, else the
+    region's vertex nearest its bounding box's south-west corner (min x = south, min y =
+    west), heading for the centroid: (10, 10) at 45 deg on the paper's square (Sec. 5).
+
+    Attributes
+    ----------
+    x_m : [m] entry's local x, north of the origin (null: the file's Point or the corner rule).
+    y_m : [m] entry's local y, east of the origin (null: the file's Point or the corner rule).
+    heading_deg : [deg] initial heading, clockwise from north (90 = east); null = the
+        file's, else toward the region's centroid.
+    """
 
     x_m: Optional[float] = None
     y_m: Optional[float] = None
@@ -80,9 +123,15 @@ class EntryConf:
 
 @dataclass
 class ExitConf:
-    """null = from the region file's exit Point, else the region's vertex nearest its
-    bounding box's south-east corner (min x = south, max y = east): (10, 783.36) on the
-    paper's square (Sec. 5)."""
+    """The ``mission.exit`` keys. null = from the region file's exit Point, else the
+    region's vertex nearest its bounding box's south-east corner (min x = south, max y =
+    east): (10, 783.36) on the paper's square (Sec. 5).
+
+    Attributes
+    ----------
+    x_m : [m] exit's local x, north of the origin (null: the file's Point or the corner rule).
+    y_m : [m] exit's local y, east of the origin (null: the file's Point or the corner rule).
+    """
 
     x_m: Optional[float] = None
     y_m: Optional[float] = None
@@ -90,23 +139,55 @@ class ExitConf:
 
 @dataclass
 class MissionConf:
+    """The ``mission`` keys: where it starts and ends, and its guards.
+
+    Attributes
+    ----------
+    capture_radius_m : [m] the mission ends at the exit once within this distance of it.
+    no_fly_margin_m : [m] how far every planned path keeps off the no-fly zones (for the
+        flight's tracking error).
+    max_steps : [steps] guard on the planning steps; null = derived from the budget, 2 x
+        (level-flight endurance, or T_f) / step + 10.
+    """
+
     entry: EntryConf = field(default_factory=EntryConf)
     exit: ExitConf = field(default_factory=ExitConf)
     capture_radius_m: float = Scenario.capture_radius_m
-    no_fly_margin_m: float = Scenario.no_fly_margin_m  # planned paths keep this off zones [m]
-    # null = derived from the budget: 2 x (level-flight endurance, or T_f) / step + 10
+    no_fly_margin_m: float = Scenario.no_fly_margin_m
     max_steps: Optional[int] = Scenario.max_steps
 
 
 @dataclass
 class TurnRatesConf:
+    """The ``turn_rates`` group (Sec. 3.1, 5.3.1).
+
+    Attributes
+    ----------
+    kind : [choice] range (a continuous range of turn rates) or discrete (a set); the
+        group's option, turn_rates=range|discrete.
+    bound_rad_s : [rad/s] bound of the range (rhc) and the tightest turn of a survey; null =
+        eq. (3)'s w_max (0.770 rad/s); the paper's Fig. 10 mission uses 0.3142.
+    set_rad_s : [rad/s] the discrete set of turn rates (turn_rates=discrete).
+    """
+
     kind: str = MISSING
-    bound_rad_s: Optional[float] = None  # null = eq. (3)
+    bound_rad_s: Optional[float] = None
     set_rad_s: list[float] = field(default_factory=lambda: list(PAPER_DISCRETE_SET_RAD_S))
 
 
 @dataclass
 class CostConf:
+    """The ``cost`` group: eq. (8)'s area term (Sec. 5.3.2).
+
+    Attributes
+    ----------
+    decision : [bool] a candidate covering nothing costs its distance [m] to the centroid
+        of the uncovered area (cost=decision) rather than flat_cost (cost=no_decision).
+    min_new_area_m2 : [m^2] a candidate covers new area when it covers more than this.
+    flat_cost : [1/m^2] the cost of a candidate that covers nothing without the decision
+        term, on the scale of a covering one's 1 / new area.
+    """
+
     decision: bool = MISSING
     min_new_area_m2: float = _R.min_new_area_m2
     flat_cost: float = _R.flat_cost
@@ -114,41 +195,91 @@ class CostConf:
 
 @dataclass
 class ConstraintConf:
+    """The ``constraint`` group (eqs. 9-12).
+
+    Attributes
+    ----------
+    kind : [choice] energy (the battery, eqs. 10, 12) or time (T_f, eqs. 9, 11); the
+        group's option.
+    duration_s : [s] T_f, the mission time of constraint=time.
+    """
+
     kind: str = MISSING
     duration_s: float = _P.duration_s
 
 
 @dataclass
 class PowerConf:
+    """The ``power`` group (eqs. 13-15).
+
+    Attributes
+    ----------
+    mode : [choice] maneuver (power at the step's load factor) or constant (level-flight
+        power whatever the turn); the group's option.
+    law : [choice] simplified (eq. 14's second line), polar (its first line) or airframe
+        (the airframe's drag through the propeller).
+    """
+
     mode: str = MISSING
-    law: str = _P.power_law  # simplified, polar or airframe
+    law: str = _P.power_law
 
 
 @dataclass
 class PlannerConf:
     """The ``planner`` group: ``kind`` names the planner (``planners.registry``), the other
     keys are its own settings (the survey patterns' ``SurveySettings``; rhc has none here,
-    its keys are the top-level ones)."""
+    its keys are the top-level ones).
+
+    Attributes
+    ----------
+    kind : [choice] rhc (the paper's), boustrophedon or spiral; the group's option.
+    sweep_angle_deg : [deg] boustrophedon's lane direction, clockwise from north (0 =
+        north-south lanes, 90 = east-west); null = the direction covering most under the budget.
+    side_overlap_pct : [%] how much neighbouring lanes' (or rings') footprints overlap.
+    min_lane_m : [m] a survey's lane pieces shorter than this are not flown.
+    guidance_s : [s] a survey's step: how often its follower updates the turn command.
+    energy_margin : [-] fraction of the battery a survey keeps in reserve for tracking
+        (0.02 = 2 %).
+    """
 
     kind: str = MISSING
-    sweep_angle_deg: Optional[float] = _S.sweep_angle_deg  # null = the best under the budget
-    side_overlap_pct: float = _S.side_overlap_pct  # footprint overlap of neighbouring lanes [%]
-    min_lane_m: float = _S.min_lane_m  # shorter lane pieces are not flown [m]
+    sweep_angle_deg: Optional[float] = _S.sweep_angle_deg
+    side_overlap_pct: float = _S.side_overlap_pct
+    min_lane_m: float = _S.min_lane_m
     guidance_s: float = _S.guidance_s
     energy_margin: float = _S.energy_margin
 
 
 @dataclass
 class ExportConf:
-    """Where local-metre regions sit on the globe in mission.geojson / mission.plan."""
+    """Where local-metre regions sit on the globe in mission.geojson / mission.plan.
 
-    home_lat_deg: float = 47.397742  # PX4 SITL's default home, so plans load in simulation
+    Attributes
+    ----------
+    home_lat_deg : [deg] latitude of a WKT region's origin in the exports (PX4 SITL's home,
+        so plans load in simulation); region files keep their own place.
+    home_lon_deg : [deg] longitude of a WKT region's origin in the exports.
+    waypoint_tolerance_m : [m] the exported waypoints thin the path (Douglas-Peucker) to
+        within this distance of every sample.
+    """
+
+    home_lat_deg: float = 47.397742
     home_lon_deg: float = 8.545594
     waypoint_tolerance_m: float = 2.0
 
 
 @dataclass
 class SimConf:
+    """The ``sim`` group (Sec. 4).
+
+    Attributes
+    ----------
+    kind : [choice] sixdof (the 1/10 Navion with its autopilots) or kinematic (the 3-DOF
+        model); the group's option.
+    altitude_m : [m] flight altitude: the 6-DOF's trim and the exported waypoints.
+    dt_int_s : [s] the 6-DOF's integration step (at most 0.01 s; divides dt_s).
+    """
+
     kind: str = MISSING
     altitude_m: float = 121.92
     dt_int_s: float = 0.01
@@ -159,28 +290,59 @@ class ScenarioConf:
     """The scenario family (``scenarios.py``): 0 is the mission as configured (the paper's
     on its square); k >= 1 draws the entry on the region's boundary, heading within +-60 deg
     of the centroid, from stream k of ``seed``. A sweep with ``count`` > 1 flies scenarios
-    0, ..., count - 1 of every job (as if ``scenario.index=range(0,count)`` were swept)."""
+    0, ..., count - 1 of every job (as if ``scenario.index=range(0,count)`` were swept).
+
+    Attributes
+    ----------
+    index : [-] which scenario: 0 = as configured, k >= 1 = an entry drawn from stream k.
+    seed : [-] seed of the drawn entries (same seed and index, same entry).
+    count : [-] sweeps only: how many scenarios (0, ..., count - 1) of each job to fly.
+    """
 
     index: int = 0
     seed: int = 0
-    count: int = 1  # sweeps only: how many scenarios of each job
+    count: int = 1
 
 
 @dataclass
 class UavcoverConf:
-    experiment_name: str = "sweep"  # names results/<experiment_name>.csv of a sweep
-    results_dir: str = "results"  # sweeps: per-experiment CSVs and the run cache
-    plot: Optional[bool] = None  # mission.png (and tracking.png): null = single runs only
-    export_trajectory_tau_s: Optional[float] = None  # copy this run to results/
-    export_paths: bool = False  # sweeps: every run's flown path to results/<experiment>_paths.json
+    """The whole config (``uavcover --cfg job``); the groups are the nested nodes.
+
+    Attributes
+    ----------
+    experiment_name : [name] names results/<experiment_name>.csv of a named sweep.
+    results_dir : [path] sweeps: folder of the per-experiment CSVs and the run cache.
+    plot : [bool] write mission.png (and tracking.png on the 6-DOF); null = single runs
+        do, sweeps do not.
+    export_trajectory_tau_s : [s] sweeps: copy the run with this tau to
+        results/<experiment>_tau<tau>_* (Figs. 10-11); null = none.
+    export_paths : [bool] sweeps: every run's flown path to results/<experiment>_paths.json.
+    tau : [s] turn duration, the receding horizon's step (rhc, Sec. 3).
+    dt_s : [s] integration step of eqs. (5h)-(5i) and of trajectory.csv; divides tau.
+    optimizer : [choice] fminbnd (bounded Brent, Matlab's, the paper's) or global (a coarse
+        grid, then a bounded refine): how rhc searches the range.
+    exit_reserve : [choice] straight (the paper's direct path) or dubins (turn at the
+        bound, then straight, one step to spare): the way home rhc's reserve prices.
+    optimizer_xatol_rad_s : [rad/s] fminbnd's tolerance on the turn rate (Matlab's TolX).
+    optimizer_grid_points : [points] size of optimizer=global's coarse grid (>= 3).
+    region : [name, file or WKT] paper_square, a shipped example or field, a region file
+        (.geojson, .kml, .kmz, .shp, .zip, .gpkg) or WKT in local metres (x north, y east).
+    no_fly : [WKT, m] no-fly zones of a WKT region (region files carry their own).
+    """
+
+    experiment_name: str = "sweep"
+    results_dir: str = "results"
+    plot: Optional[bool] = None
+    export_trajectory_tau_s: Optional[float] = None
+    export_paths: bool = False
     tau: float = _R.tau_s
     dt_s: float = _P.dt_s
     optimizer: str = _R.optimizer
-    exit_reserve: str = _R.exit_reserve  # straight (the paper's) or dubins
+    exit_reserve: str = _R.exit_reserve
     optimizer_xatol_rad_s: float = _R.xatol_rad_s
     optimizer_grid_points: int = _R.grid_points
-    region: str = "paper_square"  # a name (paper_square, l_shape, ...), a .geojson path, or WKT [m]
-    no_fly: str = ""  # WKT [m] of no-fly zones for a WKT region (GeoJSON files carry their own)
+    region: str = "paper_square"
+    no_fly: str = ""
     vehicle: VehicleConf = field(default_factory=VehicleConf)
     sensor: SensorConf = field(default_factory=SensorConf)
     battery: BatteryConf = field(default_factory=BatteryConf)
