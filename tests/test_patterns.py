@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 import shapely
+import shapely.ops
 from conftest import compose_config, run_cli
 
 from uavcover.cli import run_mission_from_config
@@ -120,7 +121,8 @@ def test_mission_files_load_back_and_the_plan_reproduces_the_path(tmp_path):
     assert {"region", "no_fly", "flown_path", "covered"} <= roles
     plan = json.loads((run / "mission.plan").read_text())
     assert plan["fileType"] == "Plan" and plan["mission"]["items"]
-    assert all(i["Altitude"] == 121.92 and i["frame"] == 3 for i in plan["mission"]["items"])
+    survey = [i for i in plan["mission"]["items"] if i["command"] == 16]  # NAV_WAYPOINT
+    assert survey and all(i["Altitude"] == 121.92 and i["frame"] == 3 for i in survey)
     assert any(not f["inclusion"] for f in plan["geoFence"]["polygons"])  # the no-fly zone
     # the waypoints, brought back to local metres, trace the survey path within tolerance
     area = load_area(str(EXAMPLES_DIR / "field_no_fly.geojson"))
@@ -137,7 +139,11 @@ def test_mission_files_load_back_and_the_plan_reproduces_the_path(tmp_path):
     ref = run_mission_from_config(same).reference_xy  # the same run, in this process
     reference = shapely.LineString(ref)
     tolerance = 2.0  # export.waypoint_tolerance_m
-    assert wps.hausdorff_distance(reference) <= tolerance + 0.01
+    # the survey waypoints run from the takeoff's climb-out to the landing approach: between
+    # their first and last they trace the survey path
+    first, last = (reference.project(shapely.Point(p)) for p in (wps.coords[0], wps.coords[-1]))
+    surveyed = shapely.ops.substring(reference, first, last)
+    assert wps.hausdorff_distance(surveyed) <= tolerance + 0.01
 
 
 def test_local_frame_is_north_east():

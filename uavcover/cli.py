@@ -41,6 +41,8 @@ OUTPUT_FILES = (
     "tracking.png",
     "mission.geojson",
     "mission.plan",
+    "mission.waypoints",
+    "mission.kml",
 )
 
 
@@ -101,6 +103,12 @@ def export_settings(cfg: DictConfig) -> dict:
         raise ParameterError(
             f"export.waypoint_tolerance_m={out['waypoint_tolerance_m']}: must be > 0 [m]"
         )
+    from .export.route import ENDS
+
+    if out["end"] not in ENDS:
+        raise ParameterError(f"export.end={out['end']}: unknown; allowed: {', '.join(ENDS)}")
+    if not float(out["fence_margin_m"]) >= 0:
+        raise ParameterError(f"export.fence_margin_m={out['fence_margin_m']}: must be >= 0 [m]")
     if not out["altitude_m"] > 0:
         raise ParameterError(f"sim.altitude_m={out['altitude_m']}: must be > 0 [m]")
     return out
@@ -148,12 +156,17 @@ def _run_dir_message(where: Path | str, ex: OSError) -> str:
 
 
 def write_outputs(
-    result: MissionResult, out_dir: Path, plot: bool = True, export: dict | None = None
+    result: MissionResult,
+    out_dir: Path,
+    plot: bool = True,
+    export: dict | None = None,
+    warnings: list[str] | None = None,
 ) -> dict:
     """Write the run's files (``output_names``), all or none: every file is written into a
     staging folder inside ``out_dir`` first, and moved into place only when all are written;
     a move that fails puts back what was there. ``RunDirError`` when ``out_dir`` cannot take
-    them (nothing of this run is left then)."""
+    them (nothing of this run is left then). The exports' warnings (one line each: a
+    mission that did not end at its exit, legs across a no-fly zone) go into ``warnings``."""
     summary = result.summary()
     frame = result.to_frame()
     export = {**DEFAULT_EXPORT, **(export or {})}
@@ -175,12 +188,14 @@ def write_outputs(
                 from .plots import plot_tracking
 
                 plot_tracking(frame, summary, temps["tracking.png"])
-        _export(result, summary, frame, export, temps["mission.geojson"], temps["mission.plan"])
+        notes = _export(result, summary, frame, export, temps)
         _commit(stage, out_dir, names)
     except OSError as ex:
         raise RunDirError(_run_dir_message(out_dir, ex)) from None
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+    if warnings is not None:
+        warnings.extend(notes)
     return summary
 
 
@@ -209,30 +224,58 @@ def _commit(stage: Path, out_dir: Path, names: tuple[str, ...]) -> None:
 DEFAULT_EXPORT = {**dataclasses.asdict(ExportConf()), "altitude_m": SimConf.altitude_m}
 
 
-def _export(result: MissionResult, summary: dict, frame, export: dict, geo: Path, plan: Path):
-    import shapely
-
+def _export(result: MissionResult, summary: dict, frame, export: dict, temps: dict) -> tuple:
+    """Write mission.geojson, .plan, .waypoints and .kml into ``temps``; the warnings."""
     from . import export as ex
     from .airspace import build_no_fly
+    from .export.kml import kml_text
+    from .export.mavlink import lonlat, mav_items
+    from .export.wpl import wpl_text
 
     sc = result.scenario
-    lonlat = ex.frame_for(sc.origin_lonlat, export["home_lat_deg"], export["home_lon_deg"])
+    lonlat_frame = ex.frame_for(sc.origin_lonlat, export["home_lat_deg"], export["home_lon_deg"])
     flown = frame[["x_m", "y_m"]].to_numpy()
     path = result.reference_xy if result.reference_xy is not None else flown
     no_fly = build_no_fly(sc)
     planned = frame[["x_plan_m", "y_plan_m"]].to_numpy() if summary.get("sim") == "sixdof" else None
-    ex.write_json(
-        ex.geojson_document(lonlat, result.region, no_fly, flown, result.covered, planned, summary),
-        geo,
+    altitude = float(export["altitude_m"])
+    doc = ex.geojson_document(
+        lonlat_frame, result.region, no_fly, flown, result.covered, planned, summary, altitude
     )
-    wps = ex.waypoints(path[:, 0], path[:, 1], float(export["waypoint_tolerance_m"]))
-    region = shapely.unary_union([result.region, no_fly]) if not no_fly.is_empty else result.region
-    ex.write_json(
-        ex.plan_document(
-            lonlat, wps, float(export["altitude_m"]), sc.vehicle.speed_m_s, region, no_fly
-        ),
-        plan,
+    ex.write_geojson(doc, temps["mission.geojson"])
+    mission = ex.build_mission(path, flown, result.region, no_fly, summary, export)
+    items = mav_items(mission.route, lonlat_frame)
+    plan = ex.plan_document(
+        lonlat_frame,
+        mission.route.home,
+        items,
+        sc.vehicle.speed_m_s,
+        mission.fence,
+        no_fly,
+        mission.meta,
     )
+    ex.write_json(plan, temps["mission.plan"])
+    home = lonlat(lonlat_frame, mission.route.home)
+    temps["mission.waypoints"].write_text(wpl_text(home, items))
+    flying = [i for i in mission.route.items if i.xy is not None and i.kind != "land_start"]
+    route_xy = [mission.route.home] + [i.xy for i in flying]
+    areas = [
+        ("Region", "region", result.region),
+        ("No-fly zones", "no_fly", no_fly),
+        ("Covered area", "covered", result.covered),
+        ("Inclusion geofence", "fence", mission.fence),
+    ]
+    kml = kml_text(
+        lonlat_frame,
+        f"{sc_name(result)}: {summary.get('planner')}",
+        route_xy,
+        [0.0] + [i.alt_m for i in flying],
+        ex.waypoints(flown[:, 0], flown[:, 1], 0.5),
+        altitude,
+        areas,
+    )
+    temps["mission.kml"].write_text(kml)
+    return mission.warnings
 
 
 def sc_name(result: MissionResult) -> str:
@@ -369,7 +412,8 @@ def _app(cfg: DictConfig) -> dict:
         plot = cfg.plot is None or bool(cfg.plot)  # null: a single run draws its PNGs
         check_run_dir(out_dir, output_names(plot, cfg.sim.kind == "sixdof"))
         result = run_mission_from_config(cfg)
-        summary = write_outputs(result, out_dir, plot=plot, export=export)
+        notes: list[str] = []
+        summary = write_outputs(result, out_dir, plot=plot, export=export, warnings=notes)
     except ParameterError as ex:
         _remove_run_dir(out_dir)
         _fail(str(ex))  # SystemExit passes Hydra's job runner, which would log a traceback
@@ -382,6 +426,8 @@ def _app(cfg: DictConfig) -> dict:
         summary["wall_time_s"],
         out_dir,
     )
+    for note in notes:  # the mission ended short of its exit, legs across a no-fly zone
+        sys.stderr.write(f"uavcover: warning: {note}\n")
     if summary["end_reason"] not in NORMAL_ENDS:
         sys.stderr.write(f"uavcover: warning: {_abnormal_end(result, summary)}\n")
         raise SystemExit(EXIT_ABNORMAL_END)

@@ -139,11 +139,13 @@ class PlannerConf:
 
 @dataclass
 class ExportConf:
-    """Where local-metre regions sit on the globe in mission.geojson / mission.plan."""
+    """The exports: where local-metre regions sit on the globe, how the mission ends, the fence."""
 
     home_lat_deg: float = 47.397742  # PX4 SITL's default home, so plans load in simulation
     home_lon_deg: float = 8.545594
     waypoint_tolerance_m: float = 2.0
+    end: str = "land"  # land: a landing at the path's end (the exit); rtl: return to launch
+    fence_margin_m: float = 15.0  # inclusion fence beyond the farthest the flight goes [m]
 
 
 @dataclass

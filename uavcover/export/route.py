@@ -1,0 +1,135 @@
+"""The mission a pilot flies, in local metres: launch, climb-out, survey, and its end.
+
+The survey is the path to fly (a pattern planner's survey path, the receding horizon's
+flown path), thinned by Douglas-Peucker. Home is the path's first point (the entry, on
+the region's boundary), on the ground. The takeoff item lies on the first survey leg, at
+the climb-out distance ``altitude / tan(CLIMB_ANGLE_DEG)`` from home or at the leg's end,
+whichever is nearer; the vehicle climbs along that leg. The end is either
+
+- ``land``: a landing at the path's last point (the exit when the mission reached it):
+  ``DO_LAND_START``, a loiter-to-altitude at the approach point ``APPROACH_ALT_M`` /
+  tan(``GLIDE_SLOPE_DEG``) back along the path, descending there to ``APPROACH_ALT_M``,
+  then ``NAV_LAND`` down the glide slope; or
+- ``rtl``: the survey to its last point, then ``RETURN_TO_LAUNCH`` (straight home at the
+  return altitude, loitering over home).
+
+``expected_flight`` is everything the vehicle is expected to fly beyond the straight
+lines between items: the climb-out to full altitude, the loiter circles, the glide, the
+way home; the fence is grown to hold it (:mod:`.fence`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+CLIMB_ANGLE_DEG = 10.0
+"""Climb-out gradient [deg]: about a small fixed wing's best climb (5 m/s at 25-30 m/s)."""
+GLIDE_SLOPE_DEG = 5.0
+"""Landing glide slope [deg]: PX4's ``FW_LND_ANG`` default, which its feasibility check holds."""
+APPROACH_ALT_M = 30.0
+"""Altitude of the landing approach point above home [m] (QGC's landing pattern uses 30-40)."""
+TAKEOFF_MIN_PITCH_DEG = 15.0
+"""NAV_TAKEOFF param 1 for fixed wings: the minimum pitch of the climb-out [deg]."""
+ENDS = ("land", "rtl")
+
+
+@dataclass(frozen=True)
+class Item:
+    """One mission item: ``kind`` is ``takeoff``, ``waypoint``, ``land_start``,
+    ``loiter_to_alt``, ``land`` or ``rtl``; ``xy`` [m] (None for rtl), ``alt_m`` [m] above
+    home, ``radius_m`` [m] for the loiter."""
+
+    kind: str
+    xy: tuple[float, float] | None
+    alt_m: float
+    radius_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Route:
+    """Home [m] (on the ground), the items in order, and ``expected_flight``: lines the
+    vehicle is expected to fly besides the legs between items [m]."""
+
+    home: tuple[float, float]
+    items: tuple[Item, ...]
+    expected_flight: tuple[BaseGeometry, ...] = field(default=())
+
+    def legs(self) -> shapely.LineString:
+        """Home and every positioned item, in order, as one line [m]."""
+        pts = [self.home] + [i.xy for i in self.items if i.xy is not None]
+        return shapely.LineString(pts)
+
+    def positions(self) -> np.ndarray:
+        """Home and every positioned item, (n, 2) [m]."""
+        return np.asarray(self.legs().coords)
+
+
+def arc_lengths(xy: np.ndarray) -> np.ndarray:
+    """Cumulative length along a polyline's vertices [m], 0 at the first."""
+    return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+
+
+def point_at(xy: np.ndarray, s: float) -> tuple[float, float]:
+    """The point at arc length ``s`` [m] along a polyline."""
+    p = shapely.LineString(xy).interpolate(s)
+    return (float(p.x), float(p.y))
+
+
+def circle(center: tuple[float, float], radius_m: float) -> BaseGeometry:
+    """A circle's outline [m]."""
+    return shapely.Point(center).buffer(radius_m, quad_segs=16).exterior
+
+
+def climb_out_m(altitude_m: float) -> float:
+    """The ground distance to climb to ``altitude_m`` at ``CLIMB_ANGLE_DEG`` [m]."""
+    return altitude_m / math.tan(math.radians(CLIMB_ANGLE_DEG))
+
+
+def approach_m() -> float:
+    """The ground distance of the glide from ``APPROACH_ALT_M`` to touchdown [m]."""
+    return APPROACH_ALT_M / math.tan(math.radians(GLIDE_SLOPE_DEG))
+
+
+def build_route(wps: np.ndarray, altitude_m: float, turn_radius_m: float, end: str) -> Route:
+    """The mission over the thinned survey path ``wps`` (n >= 2, [m]) at ``altitude_m``
+    [m], loiters of ``turn_radius_m`` [m], ending by ``end`` (``land`` or ``rtl``)."""
+    wps = np.asarray(wps, dtype=float)
+    s = arc_lengths(wps)
+    total = s[-1]
+    home = (float(wps[0, 0]), float(wps[0, 1]))
+    u = (wps[1] - wps[0]) / max(s[1], 1e-9)
+    climb = climb_out_m(altitude_m)
+    s_takeoff = min(climb, s[1])
+    takeoff = (home[0] + s_takeoff * u[0], home[1] + s_takeoff * u[1])
+    ray = shapely.LineString([home, (home[0] + climb * u[0], home[1] + climb * u[1])])
+    items = [Item("takeoff", takeoff, altitude_m)]
+    flight: list[BaseGeometry] = [ray]
+    if end == "land":
+        # the approach point: the glide's length back along the path, kept past the takeoff
+        s_app = max(total - approach_m(), min(s_takeoff, 0.5 * total))
+        app = point_at(wps, s_app)
+        keep = (s > s_takeoff) & (s < s_app)
+        survey = [tuple(map(float, p)) for p in wps[keep]]
+        land = (float(wps[-1, 0]), float(wps[-1, 1]))
+        items += [Item("waypoint", p, altitude_m) for p in survey]
+        items += [
+            Item("land_start", app, 0.0),
+            Item("loiter_to_alt", app, APPROACH_ALT_M, turn_radius_m),
+            Item("land", land, 0.0),
+        ]
+        glide = shapely.LineString([app, land]).buffer(turn_radius_m, quad_segs=16).exterior
+        flight += [circle(app, turn_radius_m), glide]
+    elif end == "rtl":
+        survey = [tuple(map(float, p)) for p in wps[s > s_takeoff]]
+        items += [Item("waypoint", p, altitude_m) for p in survey]
+        items.append(Item("rtl", None, altitude_m))
+        flight += [shapely.LineString([survey[-1] if survey else takeoff, home])]
+        flight.append(circle(home, turn_radius_m))
+    else:
+        raise ValueError(f"end={end!r}: allowed: {', '.join(ENDS)}")
+    return Route(home, tuple(items), tuple(flight))
