@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import shapely
 
 from ..regions import LocalFrame
@@ -43,15 +44,23 @@ class MavItem:
 
 def lonlat(frame: LocalFrame, xy: tuple[float, float]) -> tuple[float, float]:
     """A local point [m] as (lon, lat) [deg], rounded to ``DECIMALS``."""
-    p = frame.to_lonlat(shapely.Point(xy))
-    return (round(float(p.x), DECIMALS), round(float(p.y), DECIMALS))
+    return lonlat_many(frame, np.asarray([xy], dtype=float))[0]
+
+
+def lonlat_many(frame: LocalFrame, xy: np.ndarray) -> list[tuple[float, float]]:
+    """Local points (n, 2) [m] as (lon, lat) [deg], rounded to ``DECIMALS`` (one transform)."""
+    if len(xy) == 0:
+        return []
+    ll = shapely.get_coordinates(frame.to_lonlat(shapely.MultiPoint(xy)))
+    return [(round(float(lon), DECIMALS), round(float(lat), DECIMALS)) for lon, lat in ll]
 
 
 def mav_items(route: Route, frame: LocalFrame) -> list[MavItem]:
     """The route's items as MAVLink items, in order."""
+    placed = iter(lonlat_many(frame, np.asarray([i.xy for i in route.items if i.xy is not None])))
     out = []
     for item in route.items:
-        lon, lat = lonlat(frame, item.xy) if item.xy is not None else (0.0, 0.0)
+        lon, lat = next(placed) if item.xy is not None else (0.0, 0.0)
         rel = MAV_FRAME_GLOBAL_RELATIVE_ALT
         if item.kind == "takeoff":
             out.append(

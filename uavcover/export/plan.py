@@ -23,6 +23,7 @@ from .mavlink import (
     MAV_TYPE_FIXED_WING,
     MavItem,
     lonlat,
+    lonlat_many,
 )
 
 
@@ -47,7 +48,7 @@ def latlon_rings(frame: LocalFrame, geom: BaseGeometry) -> list[list[list[float]
     polys = [geom] if geom.geom_type == "Polygon" else list(getattr(geom, "geoms", []))
     rings = []
     for poly in polys:
-        pts = [lonlat(frame, p) for p in np.asarray(poly.exterior.coords)[:-1]]
+        pts = lonlat_many(frame, np.asarray(poly.exterior.coords)[:-1])
         rings.append([[lat, lon] for lon, lat in pts])
     return rings
 

@@ -1,0 +1,137 @@
+"""mission.plan's fence holds the mission, geometrically, and its settings' bad input."""
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+from conftest import compose_config, run_cli
+from export_runs import (
+    FIELD,
+    PLANNERS,
+    export_all,
+    fences_local,
+    flown_local,
+    item_points_local,
+    plan,
+)
+
+from uavcover.cli import export_settings
+from uavcover.params import ParameterError
+
+FIG10 = {"fig10-rhc-sixdof": ["turn_rates.bound_rad_s=0.3142"]}  # ends by energy, short of the exit
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    from export_runs import CASES
+
+    return export_all(tmp_path_factory, {**CASES, **FIG10})
+
+
+def signed_clearance(fence, points: np.ndarray) -> np.ndarray:
+    """Distance to the fence's edge, negative outside [m]."""
+    pts = shapely.points(points)
+    d = shapely.distance(fence.boundary, pts)
+    return np.where(shapely.contains(fence, pts), d, -d)
+
+
+def test_every_waypoint_and_flown_sample_is_inside_the_fence_by_its_margin(runs):
+    for name, run in runs.items():
+        margin = run["export"]["fence_margin_m"]
+        inclusion, exclusion = fences_local(run)
+        items, flown = item_points_local(run), flown_local(run)
+        assert len(items) > 5, name
+        # 1 cm for the 7-decimal round trip
+        assert signed_clearance(inclusion, items).min() >= margin - 0.01, name
+        assert signed_clearance(inclusion, flown).min() >= margin - 0.01, name
+        if not exclusion.is_empty:
+            assert not shapely.contains(exclusion, shapely.points(items)).any(), name
+            assert not shapely.contains(exclusion, shapely.points(flown)).any(), name
+        fence = plan(run)["uavcover"]["fence"]
+        assert fence["waypoints_outside_fence"] == 0 and fence["fence_margin_m"] == margin
+
+
+def test_the_field_has_no_fly_zones_as_exclusion_fences(runs):
+    for planner in PLANNERS:
+        polygons = plan(runs[f"{FIELD}-{planner}"])["geoFence"]["polygons"]
+        assert sum(f["inclusion"] for f in polygons) >= 1
+        assert sum(not f["inclusion"] for f in polygons) >= 1
+
+
+def test_a_plan_takes_off_surveys_and_lands_or_returns(runs):
+    for name, run in runs.items():
+        commands = [i["command"] for i in plan(run)["mission"]["items"]]
+        assert commands[0] == 22 and commands[1] == 16, name  # takeoff, then the survey
+        if name.endswith("-rtl"):
+            assert commands[-1] == 20 and 21 not in commands, name
+        else:
+            assert commands[-3:] == [189, 31, 21], name  # land start, approach, land
+        survey = [i for i in plan(run)["mission"]["items"] if i["command"] in (22, 16)]
+        assert all(i["params"][6] == run["export"]["altitude_m"] for i in survey), name
+        land = plan(run)["mission"]["items"][-1]
+        if land["command"] == 21:
+            assert land["params"][6] == 0
+
+
+def test_a_mission_that_ends_short_of_its_exit_says_so(runs):
+    run = runs["fig10-rhc-sixdof"]
+    assert run["summary"]["end_reason"] == "energy"
+    meta = plan(run)["uavcover"]
+    assert meta["reached_exit"] is False and meta["end_reason"] == "energy"
+    assert "not at it" in meta["note"] and run["notes"] == [meta["note"]]
+    done = runs[f"{FIELD}-boustrophedon"]
+    assert plan(done)["uavcover"]["reached_exit"] is True and done["notes"] == []
+
+
+def test_the_waypoints_file_is_qgc_wpl_110_with_home_first(runs):
+    run = runs[f"{FIELD}-spiral"]
+    lines = (run["dir"] / "mission.waypoints").read_text().splitlines()
+    assert lines[0] == "QGC WPL 110"
+    rows = [ln.split("\t") for ln in lines[1:]]
+    assert all(len(r) == 12 for r in rows)
+    assert [int(r[0]) for r in rows] == list(range(len(rows)))
+    assert rows[0][1] == "1" and rows[0][3] == "16"  # home, current
+    commands = [int(r[3]) for r in rows[1:]]
+    assert commands == [i["command"] for i in plan(run)["mission"]["items"]]
+
+
+def test_the_kml_holds_the_path_and_the_areas(runs):
+    import xml.etree.ElementTree as ET
+
+    run = runs["field_no_fly-spiral"]
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    root = ET.parse(run["dir"] / "mission.kml").getroot()
+    marks = {p.find("k:name", ns).text: p for p in root.iterfind(".//k:Placemark", ns)}
+    assert {"Mission route", "Flown path", "Region", "No-fly zones", "Covered area"} <= set(marks)
+    assert all(p.find("k:styleUrl", ns) is not None for p in marks.values())
+    coords = marks["Mission route"].find(".//k:LineString/k:coordinates", ns).text.split()
+    alts = [float(c.split(",")[2]) for c in coords]
+    assert alts[0] == 0 and max(alts) == pytest.approx(121.92) and alts[-1] == 0
+    assert marks["Region"].find(".//k:Polygon", ns) is not None
+
+
+@pytest.mark.parametrize(
+    "override, key",
+    [("export.end=glide", "export.end"), ("export.fence_margin_m=-1", "export.fence_margin_m")],
+)
+def test_bad_export_settings_name_the_key(override, key):
+    with pytest.raises(ParameterError, match=key):
+        export_settings(compose_config([override]))
+
+
+def test_a_bad_export_end_exits_2_with_one_line(tmp_path):
+    proc = run_cli(["export.end=glide", "sim=kinematic"], tmp_path)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "export.end=glide" in lines[0] and "land, rtl" in lines[0]
+
+
+def test_an_energy_end_warns_in_one_line_and_exits_0(tmp_path):
+    args = [f"region={FIELD}", "sim=kinematic", "plot=false", "hydra.run.dir=run"]  # rhc: energy
+    proc = run_cli(args, tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    warnings = [ln for ln in proc.stderr.splitlines() if "warning" in ln]
+    assert len(warnings) == 1 and "energy" in warnings[0] and "from the exit" in warnings[0]
+    meta = json.loads((tmp_path / "run" / "mission.plan").read_text())["uavcover"]
+    assert meta["end_reason"] == "energy" and not meta["reached_exit"]
