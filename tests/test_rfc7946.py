@@ -1,9 +1,11 @@
 """RFC 7946 GeoJSON: the shipped examples and the exports are wound, valid and rounded."""
 
 import json
+import re
 
 import pytest
 from shapely.geometry import shape
+from shapely.validation import explain_validity
 
 from uavcover.regions import EXAMPLES_DIR
 
@@ -34,3 +36,41 @@ def winding_errors(doc: dict) -> list[str]:
 def test_every_shipped_geojson_is_rfc7946_wound(path):
     assert len(SHIPPED) >= 16
     assert winding_errors(json.loads(path.read_text())) == []
+
+
+@pytest.fixture(scope="module")
+def exports(tmp_path_factory):
+    from export_runs import CASES, export_all
+
+    default = {"default": []}  # the paper's mission on the 6-DOF, as plain `uavcover` flies it
+    return export_all(tmp_path_factory, {**CASES, **default})
+
+
+DECIMALS = re.compile(r"-?\d+\.(\d+)")
+
+
+def test_exported_geojson_is_wound_valid_rounded_and_labelled(exports):
+    from uavcover.export.geojson import MISSION_KEYS
+
+    planners = set()
+    for name, run in exports.items():
+        text = (run["dir"] / "mission.geojson").read_text()
+        doc = json.loads(text)
+        assert winding_errors(doc) == [], name
+        for feature in doc["features"]:
+            geom = shape(feature["geometry"])
+            assert geom.is_valid, (name, feature["properties"]["role"], explain_validity(geom))
+            assert not geom.is_empty
+            props = feature["properties"]
+            assert set(MISSION_KEYS) <= set(props), name
+            assert props["altitude_m"] == 121.92 and props["speed_m_s"] > 0, name
+        coords = text.split('"coordinates":')[1:]
+        digits = [len(m) for c in coords for m in DECIMALS.findall(c.split("}")[0])]
+        assert digits and max(digits) <= 7, name  # 1e-7 deg: about 1 cm
+        planners.add(doc["features"][0]["properties"]["planner"])
+    assert planners == {"rhc", "boustrophedon", "spiral"}
+
+
+def test_the_default_missions_geojson_is_a_third_of_its_old_size(exports):
+    # 771 255 bytes with 15-17 digits and one number a line; 269 515 with 7 decimals, compact
+    assert (exports["default"]["dir"] / "mission.geojson").stat().st_size < 300_000
