@@ -252,7 +252,7 @@ class PlannerConf:
 
 @dataclass
 class ExportConf:
-    """Where local-metre regions sit on the globe in mission.geojson / mission.plan.
+    """The exports: where local-metre regions sit on the globe, how the mission ends, the fence.
 
     Attributes
     ----------
@@ -261,11 +261,17 @@ class ExportConf:
     home_lon_deg : [deg] longitude of a WKT region's origin in the exports.
     waypoint_tolerance_m : [m] the exported waypoints thin the path (Douglas-Peucker) to
         within this distance of every sample.
+    end : [-] how mission.plan ends: land (a landing at the path's end, the exit when the
+        mission reached it) or rtl (return to launch).
+    fence_margin_m : [m] the inclusion fence lies this far beyond the farthest the flight
+        goes outside the region.
     """
 
     home_lat_deg: float = 47.397742
     home_lon_deg: float = 8.545594
     waypoint_tolerance_m: float = 2.0
+    end: str = "land"
+    fence_margin_m: float = 15.0
 
 
 @dataclass
