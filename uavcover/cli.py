@@ -312,7 +312,6 @@ def _plot(result: MissionResult, summary: dict, frame, path: Path) -> None:
         planned=summary["sim"] != "kinematic",
         no_fly=build_no_fly(result.scenario),
         reference=result.reference_xy,
-        north_up=result.scenario.origin_lonlat is not None,
     )
 
 

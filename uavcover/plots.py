@@ -160,14 +160,9 @@ def plot_mission(
     planned: bool = False,
     no_fly: BaseGeometry | None = None,
     reference: np.ndarray | None = None,
-    north_up: bool = True,
 ) -> None:
-    """Write mission.png (:func:`mission_figure`, 110 dpi).
-
-    ``north_up`` is kept for callers only: every region, WKT ones included, is drawn north
-    up, since the exports place every local frame with x = north.
-    """
-    del north_up  # one convention for every region
+    """Write mission.png (:func:`mission_figure`, 110 dpi): north up for every region, WKT
+    ones included, since the exports place every local frame with x = north."""
     fig = mission_figure(
         frame, region, covered, uncovered, exit_xy, title, planned, no_fly, reference
     )
