@@ -27,7 +27,10 @@ ORIGIN = LocalFrame(lon0=8.5456, lat0=47.3977)
 
 
 def feature(geom, **props) -> dict:
-    return {"type": "Feature", "geometry": mapping(ORIGIN.to_lonlat(geom)), "properties": props}
+    """A GeoJSON Feature of a local-metre geometry, wound as RFC 7946 asks (outer rings
+    counter-clockwise in lon/lat; the local frame, x north and y east, mirrors the winding)."""
+    lonlat = shapely.orient_polygons(ORIGIN.to_lonlat(geom), exterior_cw=False)
+    return {"type": "Feature", "geometry": mapping(lonlat), "properties": props}
 
 
 def point(x: float, y: float, **props) -> dict:
