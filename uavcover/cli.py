@@ -432,11 +432,11 @@ def _app(cfg: DictConfig) -> dict:
         summary["wall_time_s"],
         out_dir,
     )
-    for note in notes:  # the mission ended short of its exit, legs across a no-fly zone
-        sys.stderr.write(f"uavcover: warning: {note}\n")
-    if summary["end_reason"] not in NORMAL_ENDS:
+    if summary["end_reason"] not in NORMAL_ENDS:  # one line: it says the mission stopped
         sys.stderr.write(f"uavcover: warning: {_abnormal_end(result, summary)}\n")
         raise SystemExit(EXIT_ABNORMAL_END)
+    for note in notes:  # the mission ended short of its exit, legs across a no-fly zone
+        sys.stderr.write(f"uavcover: warning: {note}\n")
     return summary
 
 
