@@ -19,6 +19,8 @@ SIMPLIFY_M = 0.5
 """Douglas-Peucker tolerance of the fence's outline [m]; the fence is grown by it first."""
 SAMPLE_M = 1.0
 """Spacing of the points lines are measured at [m]."""
+QUAD_SEGS = 8
+"""Segments per quarter circle of the fence's rounded corners."""
 
 
 class FenceError(AssertionError):
@@ -41,10 +43,14 @@ def excursion_m(base: BaseGeometry, points: np.ndarray) -> float:
 
 
 def inclusion_fence(base: BaseGeometry, points: np.ndarray, margin_m: float) -> BaseGeometry:
-    """``base`` grown by the excursion of ``points`` plus ``margin_m`` [m], holes dropped
-    (an inclusion polygon has none), its outline thinned to within ``SIMPLIFY_M``."""
-    grow = excursion_m(base, points) + margin_m + SIMPLIFY_M
-    grown = base.buffer(grow, quad_segs=8).simplify(SIMPLIFY_M, preserve_topology=True)
+    """``base`` grown by the excursion of ``points`` plus ``margin_m`` [m] (at least: its
+    rounded corners are polygons outside the true offset), holes dropped (an inclusion
+    polygon has none), its outline thinned to within ``SIMPLIFY_M``."""
+    need = excursion_m(base, points) + margin_m + SIMPLIFY_M
+    # a buffer's corner chords lie inside the true offset by r (1 - cos(pi / (4 quad_segs)))
+    # (0.6 m at 120 m): grow by enough that the chords, not the arcs, keep the distance
+    grow = need / np.cos(np.pi / (4 * QUAD_SEGS))
+    grown = base.buffer(grow, quad_segs=QUAD_SEGS).simplify(SIMPLIFY_M, preserve_topology=True)
     polys = [grown] if grown.geom_type == "Polygon" else list(grown.geoms)
     return shapely.MultiPolygon([shapely.Polygon(p.exterior) for p in polys])
 
