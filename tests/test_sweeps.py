@@ -60,7 +60,7 @@ def test_every_experiment_config_is_tested():
     assert sorted(EXPERIMENTS) == CONFIGS  # a new conf/experiment/*.yaml needs its count here
 
 
-QUICK = ("fig10_11", "fields")
+QUICK = ("fig10_11",)
 """Experiments flown end to end by ``make test``; the others are ``slow`` (make test-all)."""
 
 
@@ -125,6 +125,7 @@ def test_a_failing_run_is_recorded_and_the_others_finish(tmp_path):
     assert "tau" in bad["error"] and bad["tau_s"] == -1
 
 
+@pytest.mark.slow  # two CLI sweeps (10 s): make test-all runs it, make test stays near 2 min
 def test_a_second_sweep_flies_nothing_and_writes_the_same_rows(tmp_path):
     first = sweep(tmp_path, "experiment=fig13", *TINY, sim="kinematic")
     rows1 = read(tmp_path, "fig13")
@@ -334,6 +335,7 @@ def test_a_failed_row_carries_the_config_columns_of_a_good_one(tmp_path):
                 ), key
 
 
+@pytest.mark.slow  # three CLI sweeps (14 s): make test-all runs it, make test stays near 2 min
 def test_ad_hoc_sweeps_keep_their_own_tidy_tables(tmp_path):
     """Before: a second -m overwrote results/sweep.csv, no column named the swept key, and a
     radius x capacity sweep's summary was one cell, on Hydra's one-at-a-time launcher."""
