@@ -7,8 +7,9 @@ header: |
   uavcover: plan and fly one coverage mission of a small fixed-wing UAV over a region, with
   the receding-horizon planner of Gramajo & Shankar (IJAE 2017) or a survey pattern, under a
   battery (or time) budget, on the 3-DOF kinematic model or the 6-DOF 1/10-scale Navion.
-  A run writes trajectory.csv, summary.json, mission.png (north up), mission.geojson and
-  mission.plan (QGroundControl) into its run folder (outputs/<date>/<time>/, or
+  A run writes trajectory.csv, summary.json, mission.png (north up), mission.geojson,
+  mission.plan (QGroundControl), mission.waypoints (Mission Planner) and mission.kml into
+  its run folder (outputs/<date>/<time>/, or
   hydra.run.dir=...); -m runs a sweep (conf/experiment/) into results/.
   The local frame is x = north, y = east [m]; headings are degrees clockwise from north.
 
