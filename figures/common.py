@@ -566,16 +566,23 @@ def tau_comparison(
         plot_vs_tau(ax, points, series, panel, taus) for ax, panel in zip(axes, panels, strict=True)
     ]
     fig.suptitle(f"{title}\n{held}; {sims_text(frame)}", fontsize=11)
-    handles, labels, ncols = legend_table(entries[0])
     caption = spread_caption(points)
+    # two columns of long labels under a caption: smaller type
+    legend_below(fig, entries[0], caption or None, 9 if caption else None)
+    return FigureOutput(save(fig, out, name), points, fig)
+
+
+def legend_below(fig: Figure, entries, title: str | None, fontsize: float | None) -> None:
+    """The figure's legend under its panels, laid out by ``legend_table`` (median and
+    paper's-scenario entries side by side), with ``title`` (the spread's caption) over it."""
+    handles, labels, ncols = legend_table(entries)
     fig.legend(
         handles,
         labels,
         loc="outside lower center",
         ncols=ncols,
         frameon=False,
-        fontsize=9 if caption else None,  # two columns of long labels
-        title=caption or None,
-        title_fontsize=9,
+        fontsize=fontsize,
+        title=title,
+        title_fontsize=fontsize or 9,
     )
-    return FigureOutput(save(fig, out, name), points, fig)

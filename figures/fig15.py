@@ -67,17 +67,8 @@ def make(results: Path, out: Path) -> common.FigureOutput:
     ax.set_ylim(*y_limits(points))
     caption = common.spread_caption(points)
     if caption:  # several scenarios: a legend below, as Figs. 12-14 have
-        handles, labels, ncols = common.legend_table([*entries, [(nominal, nominal.get_label())]])
-        fig.legend(
-            handles,
-            labels,
-            loc="outside lower center",
-            ncols=ncols,
-            frameon=False,
-            fontsize=8,
-            title=caption.replace("; ", ";\n"),
-            title_fontsize=8,
-        )
+        rows = [*entries, [(nominal, nominal.get_label())]]
+        common.legend_below(fig, rows, caption.replace("; ", ";\n"), 8)
     else:
         ax.legend(loc="lower right", fontsize=9)
     fig.suptitle(
