@@ -450,20 +450,19 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     )
 
 
-def _count(value, key: str, least: int) -> int:
+def whole_number(value, key: str, least: int) -> int:
     """An integer config value >= ``least``, or ``ParameterError`` naming ``key``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
-        raise ParameterError(f"{key}={value!r}: must be an integer >= {least}")
-    if value < least:
+    number = not isinstance(value, bool) and isinstance(value, (int, float))
+    if not number or value != int(value) or value < least:
         raise ParameterError(f"{key}={value!r}: must be an integer >= {least}")
     return int(value)
 
 
 def _scenario(node: dict, entry_cfg: dict) -> tuple[int, int]:
     """The scenario's (index, seed), checked; a drawn entry and a set one are exclusive."""
-    index = _count(node["index"], "scenario.index", 0)
-    seed = _count(node["seed"], "scenario.seed", 0)
-    _count(node["count"], "scenario.count", 1)
+    index = whole_number(node["index"], "scenario.index", 0)
+    seed = whole_number(node["seed"], "scenario.seed", 0)
+    whole_number(node["count"], "scenario.count", 1)
     if index > 0:
         given = [k for k in ("x_m", "y_m", "heading_deg") if entry_cfg[k] is not None]
         if given:

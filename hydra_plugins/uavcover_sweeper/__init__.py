@@ -114,11 +114,9 @@ class UavcoverSweeper(BasicSweeper):
     def scenario_axis(self, overrides) -> list[str]:
         """``scenario.index=range(0,N)`` when ``scenario.count`` = N > 1 and the index is
         not swept already: every job flies scenarios 0, ..., N - 1 (uavcover/scenarios.py)."""
-        from uavcover.params import ParameterError
+        from uavcover.config import whole_number
 
-        count = self.config.scenario.count
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise ParameterError(f"scenario.count={count!r}: must be an integer >= 1")
+        count = whole_number(self.config.scenario.count, "scenario.count", 1)
         if count == 1 or any(o.key_or_group == "scenario.index" for o in overrides):
             return []
         return [f"scenario.index=range(0,{count})"]

@@ -42,11 +42,12 @@ def excursion_m(base: BaseGeometry, points: np.ndarray) -> float:
     return float(np.max(shapely.distance(base, shapely.points(points))))
 
 
-def inclusion_fence(base: BaseGeometry, points: np.ndarray, margin_m: float) -> BaseGeometry:
-    """``base`` grown by the excursion of ``points`` plus ``margin_m`` [m] (at least: its
-    rounded corners are polygons outside the true offset), holes dropped (an inclusion
-    polygon has none), its outline thinned to within ``SIMPLIFY_M``."""
-    need = excursion_m(base, points) + margin_m + SIMPLIFY_M
+def inclusion_fence(base: BaseGeometry, outside_m: float, margin_m: float) -> BaseGeometry:
+    """``base`` grown by ``outside_m`` (the farthest the flight goes outside it,
+    :func:`excursion_m`) plus ``margin_m`` [m] (at least: its rounded corners are polygons
+    outside the true offset), holes dropped (an inclusion polygon has none), its outline
+    thinned to within ``SIMPLIFY_M``."""
+    need = outside_m + margin_m + SIMPLIFY_M
     # a buffer's corner chords lie inside the true offset by r (1 - cos(pi / (4 quad_segs)))
     # (0.6 m at 120 m): grow by enough that the chords, not the arcs, keep the distance
     grow = need / np.cos(np.pi / (4 * QUAD_SEGS))
@@ -78,15 +79,15 @@ def fence_report(
     fence: BaseGeometry,
     no_fly: BaseGeometry,
     legs: BaseGeometry,
-    lines: Iterable[BaseGeometry],
+    flight: np.ndarray,
     flown_xy: np.ndarray,
     margin_m: float,
 ) -> dict:
     """What the fence holds [m]: the least clearance of the items (``legs``' vertices) and
-    of the whole flight (legs, expected ``lines`` and flown samples; negative: outside),
-    the items outside it, and what of the mission lies in a no-fly zone."""
+    of the whole ``flight`` (the legs and expected lines sampled by :func:`sample_points`,
+    and the flown samples ``flown_xy``; negative: outside), the items outside it, and what
+    of the mission lies in a no-fly zone."""
     positions = shapely.get_coordinates(legs)
-    flight = np.vstack([sample_points([legs, *lines]), flown_xy])
     pts = shapely.points(positions)
     zones = not no_fly.is_empty
     return {

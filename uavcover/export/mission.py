@@ -73,8 +73,9 @@ def build_mission(
     base = shapely.unary_union([region, no_fly]) if not no_fly.is_empty else region
     legs = route.legs()
     flight = np.vstack([sample_points([legs, *route.expected_flight]), flown_xy])
-    fence = inclusion_fence(base, flight, margin)
-    report = fence_report(fence, no_fly, legs, route.expected_flight, flown_xy, margin)
+    excursion = excursion_m(base, flight)  # once: the fence and its figures share it
+    fence = inclusion_fence(base, excursion, margin)
+    report = fence_report(fence, no_fly, legs, flight, flown_xy, margin)
     check_fence(report)
     warnings = []
     note = end_note(summary, end)
@@ -92,7 +93,7 @@ def build_mission(
         "exit_distance_m": summary.get("exit_distance_m"),
         "note": note,
         "fence": {
-            "growth_m": round(excursion_m(base, flight) + margin, 2),
+            "growth_m": round(excursion + margin, 2),
             **{k: round(v, 2) if isinstance(v, float) else v for k, v in report.items()},
         },
     }
