@@ -12,10 +12,9 @@ import time
 from typing import Protocol
 
 import numpy as np
-import shapely
 
 from .airspace import Airspace, build_region
-from .coverage import QUAD_SEGS, CoverageMap, Window, sweep
+from .coverage import CoverageMap, Window, sweep
 from .energy import PowerModel, drain
 from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
@@ -130,9 +129,8 @@ def run_mission(
         fy = np.concatenate(([state.y_m], flight["y_m"][:n]))
         before = coverage.covered_area_m2
         local = coverage.window_box(fx.min() - r, fy.min() - r, fx.max() + r, fy.max() + r)
-        prefix = _prefix_new_area(fx, fy, r, local)
-        new = coverage.add(fx, fy)
-        prefix[-1] = new  # the global update is the reference; prefixes only fill in between
+        new = coverage.add(fx, fy)  # the global update is the reference; prefixes fill in
+        prefix = _prefix_new_area(fx, fy, r, local, new)
         no_fly_m += airspace.inside_m(fx, fy)
         for name, values in flight.items():
             record(name, values[:n] + (t if name == "t_s" else 0.0))
@@ -184,25 +182,27 @@ def run_mission(
     )
 
 
-PREFIX_EXACT = 128
-"""Steps of up to this many samples get every prefix's new area exactly; a longer step (tau
-above 12.8 s at dt_s = 0.1 s) gets it at this many evenly spaced prefixes, interpolated
-between them, so the cost of a step grows linearly with its length, not quadratically."""
+PREFIX_STRIDE = 5
+"""The per-sample covered area of a step is exact at every this many samples (0.5 s at
+dt_s = 0.1 s) and at the step's end, linear in between: the sweep of every prefix cost more
+than planning the step (a buffer and an intersection each), and the area seen grows almost
+linearly with the path between them anyway."""
 
 
-def _prefix_new_area(x: np.ndarray, y: np.ndarray, radius_m: float, window: Window) -> np.ndarray:
-    """New area covered by each prefix of a flown step (for the per-sample trajectory column)."""
-    if window.uncovered.is_empty:
-        return np.zeros(len(x) - 1)
+def _prefix_new_area(
+    x: np.ndarray, y: np.ndarray, radius_m: float, window: Window, total_m2: float
+) -> np.ndarray:
+    """New area covered by each prefix of a flown step (for the per-sample trajectory column),
+    ``total_m2`` (the whole step's, from the global update) at its end [m^2]."""
     n = len(x) - 1
-    if n > PREFIX_EXACT:
-        ends = np.unique(np.linspace(1, n, PREFIX_EXACT).round().astype(int))
+    ends = np.arange(PREFIX_STRIDE, n, PREFIX_STRIDE)  # prefix i holds samples 0..i
+    if window.uncovered.is_empty or not len(ends):
+        values = np.zeros(len(ends))
+    else:
         swept = np.array([sweep(x[: i + 1], y[: i + 1], radius_m) for i in ends], dtype=object)
-        return np.interp(np.arange(1, n + 1), ends, window.new_areas(swept))
-    counts = np.arange(2, len(x) + 1)  # prefix i holds samples 0..i
-    idx = np.concatenate([np.arange(c) for c in counts])
-    lines = shapely.linestrings(x[idx], y[idx], indices=np.repeat(np.arange(len(counts)), counts))
-    return window.new_areas(shapely.buffer(lines, radius_m, quad_segs=QUAD_SEGS))
+        values = window.new_areas(swept)
+    known = np.concatenate(([0], ends, [n]))
+    return np.interp(np.arange(1, n + 1), known, np.concatenate(([0.0], values, [total_m2])))
 
 
 __all__ = ["Executor", "KinematicExecutor", "run_mission"]
