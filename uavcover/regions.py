@@ -21,6 +21,7 @@ without one is refused.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass
@@ -41,6 +42,18 @@ FIELDS_DIR = EXAMPLES_DIR.parent / "fields"
 ``region=de_rye_strip``."""
 
 
+@functools.lru_cache(maxsize=16)
+def _frame_transformers(lon0: float, lat0: float, crs: str):
+    """The (source CRS -> local, local -> WGS84) transformers of a ``LocalFrame``: building
+    one costs pyproj ~5 ms, and an export converts a dozen geometries in the same frame."""
+    from pyproj import CRS, Transformer
+
+    local = CRS.from_proj4(f"+proj=aeqd +lat_0={lat0} +lon_0={lon0} +datum=WGS84 +units=m +no_defs")
+    fwd = Transformer.from_crs(CRS.from_user_input(crs), local, always_xy=True)
+    inv = Transformer.from_crs(local, CRS.from_user_input("EPSG:4326"), always_xy=True)
+    return fwd, inv
+
+
 @dataclass(frozen=True)
 class LocalFrame:
     """Local metres about (lon0, lat0): x = north, y = east, as the planner's eq. (1) uses."""
@@ -50,14 +63,7 @@ class LocalFrame:
     crs: str = "EPSG:4326"
 
     def _transformers(self):
-        from pyproj import CRS, Transformer
-
-        local = CRS.from_proj4(
-            f"+proj=aeqd +lat_0={self.lat0} +lon_0={self.lon0} +datum=WGS84 +units=m +no_defs"
-        )
-        fwd = Transformer.from_crs(CRS.from_user_input(self.crs), local, always_xy=True)
-        inv = Transformer.from_crs(local, CRS.from_user_input("EPSG:4326"), always_xy=True)
-        return fwd, inv
+        return _frame_transformers(self.lon0, self.lat0, self.crs)
 
     def to_local(self, geom: BaseGeometry) -> BaseGeometry:
         """Geometry in the source CRS to local (x north, y east) metres."""
