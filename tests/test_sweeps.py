@@ -192,7 +192,7 @@ def entries(tmp_path):
 def test_a_damaged_cache_entry_does_not_verify(tmp_path, damage, what, caplog):
     cache = RunCache(tmp_path)
     with cache.lock("k"), cache.build("k") as entry:
-        for name in RUN_FILES:
+        for name in (*RUN_FILES, "mission.plan"):  # an export too, as a sweep may keep
             (entry / name).write_text('{"steps": 2, "pad": "%s"}\n' % ("x" * 200))
         (entry / "trajectory.csv").write_text("t_s,x_m\n" + "0.1,2.0\n" * 500)
     assert cache.get("k") == {"steps": 2, "pad": "x" * 200}

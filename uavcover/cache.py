@@ -34,8 +34,9 @@ from .params import Scenario
 
 log = logging.getLogger(__name__)
 PACKAGE_DIR = Path(__file__).resolve().parent
-RUN_FILES = ("summary.json", "trajectory.csv", "mission.geojson", "mission.plan")
-"""Files every entry holds (the plots are kept too when a sweep draws them)."""
+RUN_FILES = ("summary.json", "trajectory.csv")
+"""Files every entry holds (the plots and the exports are kept too when a sweep writes them:
+``plot``, ``export.files``)."""
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = 1
 

@@ -98,9 +98,12 @@ def run_mission_from_config(cfg: DictConfig, progress: bool = True) -> MissionRe
             bar.close()
 
 
-def export_settings(cfg: DictConfig) -> dict:
-    """The ``export`` keys plus the flight altitude, for ``write_outputs``, checked."""
+def export_settings(cfg: DictConfig, sweep: bool = False) -> dict:
+    """The ``export`` keys plus the flight altitude, for ``write_outputs``, checked; with
+    ``export.files`` null resolved for a single run (the exports are written) or a sweep's
+    run (they are not: thousands of plans nobody flies cost a sixth of a 6-DOF run each)."""
     out = dict(OmegaConf.to_container(cfg.export, resolve=True))
+    out["files"] = not sweep if out.get("files") is None else bool(out["files"])
     out["altitude_m"] = float(cfg.sim.altitude_m)
     checks = (("home_lat_deg", -90.0, 90.0), ("home_lon_deg", -180.0, 180.0))
     for key, lo, hi in checks:
@@ -125,12 +128,18 @@ class RunDirError(ParameterError):
     """The run folder cannot take the run's files (unwritable, or a name there is a folder)."""
 
 
-def output_names(plot: bool, sixdof: bool) -> tuple[str, ...]:
-    """The ``OUTPUT_FILES`` a run writes: no PNGs without ``plot``, tracking.png on the 6-DOF."""
+EXPORT_FILES = ("mission.geojson", "mission.plan", "mission.waypoints", "mission.kml")
+
+
+def output_names(plot: bool, sixdof: bool, exports: bool = True) -> tuple[str, ...]:
+    """The ``OUTPUT_FILES`` a run writes: no PNGs without ``plot``, tracking.png on the 6-DOF,
+    the ``EXPORT_FILES`` with ``exports`` (``export.files``)."""
     return tuple(
         n
         for n in OUTPUT_FILES
-        if (plot or not n.endswith(".png")) and (sixdof or n != "tracking.png")
+        if (plot or not n.endswith(".png"))
+        and (sixdof or n != "tracking.png")
+        and (exports or n not in EXPORT_FILES)
     )
 
 
@@ -177,8 +186,9 @@ def write_outputs(
     summary = result.summary()
     frame = result.to_frame()
     export = {**DEFAULT_EXPORT, **(export or {})}
+    exports = export["files"] is None or bool(export["files"])
     sixdof = summary.get("sim") == "sixdof"
-    names = output_names(plot, sixdof)
+    names = output_names(plot, sixdof, exports)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         check_run_dir(out_dir, names)
@@ -195,7 +205,7 @@ def write_outputs(
                 from .plots import plot_tracking
 
                 plot_tracking(frame, summary, temps["tracking.png"])
-        notes = _export(result, summary, frame, export, temps)
+        notes = _export(result, summary, frame, export, temps) if exports else ()
         _commit(stage, out_dir, names)
     except OSError as ex:
         raise RunDirError(_run_dir_message(out_dir, ex)) from None
@@ -343,7 +353,7 @@ def _sweep_job(cfg: DictConfig, out_dir: Path) -> dict:
     try:
         scenario = build_scenario(cfg)
         sim = sim_settings(cfg)
-        export = export_settings(cfg)
+        export = export_settings(cfg, sweep=True)
         build_region(scenario)
         key = run_key(scenario, {**sim, "export": export})  # the exports are cached too
         with cache.lock(key):
@@ -416,7 +426,7 @@ def _app(cfg: DictConfig) -> dict:
     try:
         export = export_settings(cfg)
         plot = cfg.plot is None or bool(cfg.plot)  # null: a single run draws its PNGs
-        check_run_dir(out_dir, output_names(plot, cfg.sim.kind == "sixdof"))
+        check_run_dir(out_dir, output_names(plot, cfg.sim.kind == "sixdof", export["files"]))
         result = run_mission_from_config(cfg)
         notes: list[str] = []
         summary = write_outputs(result, out_dir, plot=plot, export=export, warnings=notes)

@@ -265,6 +265,8 @@ class ExportConf:
         mission reached it) or rtl (return to launch).
     fence_margin_m : [m] the inclusion fence lies this far beyond the farthest the flight
         goes outside the region.
+    files : [-] write mission.plan, .waypoints, .kml and .geojson: null (a single run
+        does, a sweep's runs do not), true or false.
     """
 
     home_lat_deg: float = 47.397742
@@ -272,6 +274,7 @@ class ExportConf:
     waypoint_tolerance_m: float = 2.0
     end: str = "land"
     fence_margin_m: float = 15.0
+    files: bool | None = None
 
 
 @dataclass
