@@ -15,6 +15,9 @@
   launcher) costs only the jobs that had started and not finished: the rest are launched
   again, and each such job is retried once, alone, so that a neighbour that shared the dead
   pool is not blamed. A job that dies again becomes a failed row; the others finish.
+- **jobs composed cheaply in the workers.** Each job's config comes from
+  ``loader.SweepConfigLoader``: a full compose once per distinct set of config-group
+  choices and worker, checked against Hydra's own, then the job's values applied to a copy.
 - **progress and the table.** A bar with ETA on stderr while the jobs fly, then the
   sweep's table (``uavcover.sweep.finish``) and a summary over the axes swept.
 """
@@ -33,6 +36,7 @@ from hydra._internal.config_loader_impl import ConfigLoaderImpl
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper, BasicSweeperConf
 from hydra.core.config_store import ConfigStore
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.types import HydraContext
 from omegaconf import OmegaConf
 
 
@@ -43,6 +47,18 @@ class UavcoverSweeperConf(BasicSweeperConf):
 
 class UavcoverSweeper(BasicSweeper):
     """The basic sweeper, validating every job cheaply, retrying jobs whose worker died."""
+
+    def setup(self, *, hydra_context: HydraContext, task_function, config) -> None:
+        """The basic sweeper's, with the launcher's jobs composed by ``SweepConfigLoader``
+        (:mod:`.loader`: Hydra's config for every job, composed in full only once per
+        distinct set of config-group choices in each worker)."""
+        from .loader import SweepConfigLoader
+
+        context = HydraContext(
+            config_loader=SweepConfigLoader(hydra_context.config_loader),
+            callbacks=hydra_context.callbacks,
+        )
+        super().setup(hydra_context=context, task_function=task_function, config=config)
 
     def sweep(self, arguments: list[str]) -> Any:
         from uavcover import sweep as sw

@@ -1,0 +1,96 @@
+"""A config loader that composes a sweep's jobs the way Hydra does, at a fraction of the cost.
+
+Every launcher (basic, joblib, submitit) gives each job its config through
+``config_loader.load_sweep_config(master, overrides)``, a full compose: the defaults list,
+every yaml merged, the schema. That costs ~0.15 s per job here, a third of a 6-DOF run, in
+every worker, for every job, although the jobs of a sweep differ only in a few values.
+
+``SweepConfigLoader`` composes each distinct set of the *other* overrides (config groups,
+``hydra.*``, additions and deletions) once per process, in full, and gets a job's config by
+applying its plain ``key=value`` overrides to a copy of that composition with Hydra's own
+override code (the step Hydra's compose ends with), then filling in the job's override list
+and ``override_dirname`` as Hydra does. The first job of each such set is composed both
+ways and the two configs compared; if they differ in anything, that set is always composed
+in full. So a job's config is Hydra's, or the loader does not take the shortcut.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override, OverrideType
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+_BASES: dict[tuple, tuple[DictConfig, bool]] = {}
+"""Per process (each worker keeps its own): the composition of a set of other overrides and
+whether the shortcut reproduced Hydra's config for it."""
+_PARSED: dict[str, Override] = {}
+
+
+class SweepConfigLoader(ConfigLoaderImpl):
+    """Hydra's config loader with a memoised ``load_sweep_config`` (module docstring)."""
+
+    def __init__(self, inner: ConfigLoaderImpl) -> None:  # noqa: D107 (the same loader, state and all)
+        self.__dict__.update(inner.__dict__)
+
+    def load_sweep_config(
+        self, master_config: DictConfig, sweep_overrides: list[str]
+    ) -> DictConfig:
+        parsed = [self._parse(text) for text in sweep_overrides]
+        plain = [self._is_plain(o) for o in parsed]
+        others = tuple(o.input_line for o, p in zip(parsed, plain, strict=True) if not p)
+        values = [o for o, p in zip(parsed, plain, strict=True) if p]
+        key = (
+            str(master_config.hydra.job.config_name),
+            tuple(OmegaConf.to_container(master_config.hydra.overrides.hydra)),
+            others,
+            tuple(o.key_or_group for o in values),
+        )
+        if key not in _BASES:
+            full = super().load_sweep_config(master_config, list(sweep_overrides))
+            base = super().load_sweep_config(master_config, list(others))
+            quick = self._apply(base, master_config, parsed, values)
+            same = OmegaConf.to_container(quick) == OmegaConf.to_container(full)
+            _BASES[key] = (base, same)
+            return full
+        base, same = _BASES[key]
+        if not same:
+            return super().load_sweep_config(master_config, list(sweep_overrides))
+        return self._apply(base, master_config, parsed, values)
+
+    def _parse(self, text: str) -> Override:
+        if text not in _PARSED:
+            (_PARSED[text],) = OverridesParser.create(config_loader=self).parse_overrides([text])
+        return _PARSED[text]
+
+    def _is_plain(self, o: Override) -> bool:
+        """A plain value override of the app's config: ``key=value``, no group, no sweep."""
+        return (
+            o.type == OverrideType.CHANGE
+            and o.package is None
+            and not o.is_hydra_override()
+            and not o.is_sweep_override()
+            and not self.repository.group_exists(o.key_or_group)
+        )
+
+    @staticmethod
+    def _apply(base: DictConfig, master: DictConfig, parsed: list[Override], values) -> Any:
+        """``base`` with the plain ``values`` applied and the job's override bookkeeping set
+        as ``ConfigLoaderImpl._load_configuration_impl`` sets it."""
+        cfg = copy.deepcopy(base)
+        ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
+        app = [o for o in parsed if not o.is_hydra_override()]
+        dirname = cfg.hydra.job.config.override_dirname
+        with open_dict(cfg.hydra):
+            cfg.hydra.overrides.task = [o.input_line for o in app]
+            cfg.hydra.job.override_dirname = get_overrides_dirname(
+                overrides=app,
+                kv_sep=dirname.kv_sep,
+                item_sep=dirname.item_sep,
+                exclude_keys=dirname.exclude_keys,
+            )
+        OmegaConf.copy_cache(from_config=master, to_config=cfg)
+        return cfg
