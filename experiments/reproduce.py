@@ -15,7 +15,6 @@ hang); concurrent sweeps on one folder are safe anyway (locks per run and per ta
 from __future__ import annotations
 
 import argparse
-import copy
 import itertools
 import json
 import os
@@ -69,29 +68,39 @@ def sweep_jobs(name: str, results: Path) -> list[list[str]]:
     ]
 
 
-def job_config(overrides: list[str], _bases: dict = {}):  # noqa: B006 (a per-process memo)
-    """One job's composed config: Hydra composes each distinct set of config-group choices
-    once; the job's plain values are then set on a copy (as Hydra's compose ends with), which
-    is what makes checking a cached sweep cheap."""
+def job_config(overrides: list[str], _memo: dict = {}):  # noqa: B006 (a per-process memo)
+    """One job's composed config, for checking a cached sweep cheaply: Hydra composes each
+    distinct set of config-group choices once, each distinct override is parsed once, and a
+    job's plain values are then set on that composition (as Hydra's compose ends with).
+
+    The config returned is shared: the next call with the same groups and keys overwrites
+    its values (every job of a sweep sets the same keys), so use it before the next call."""
     from hydra import compose
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from omegaconf import OmegaConf
 
     from uavcover.cli import CONF_DIR
 
-    parsed = OverridesParser.create().parse_overrides(overrides)
-    is_group = [(Path(CONF_DIR) / o.key_or_group).is_dir() for o in parsed]
-    groups = tuple(o.input_line for o, g in zip(parsed, is_group, strict=True) if g)
-    if groups not in _bases:
-        _bases[groups] = compose("config", overrides=list(groups))
-    values = [o for o, g in zip(parsed, is_group, strict=True) if not g]
+    parsed = []
+    for text in overrides:
+        if text not in _memo:
+            parser = _memo.setdefault("", OverridesParser.create())  # "" is no override
+            (o,) = parser.parse_overrides([text])
+            _memo[text] = (o, (Path(CONF_DIR) / o.key_or_group).is_dir())
+        parsed.append(_memo[text])
+    groups = tuple(o.input_line for o, group in parsed if group)
+    values = [o for o, group in parsed if not group]
     if any(o.is_add() or o.is_delete() or o.is_sweep_override() for o in values):
         return compose("config", overrides=overrides)
-    cfg = copy.deepcopy(_bases[groups])
+    base = (groups, tuple(o.key_or_group for o in values))
+    if base not in _memo:
+        _memo[base] = compose("config", overrides=list(groups))
+    cfg = _memo[base]
     try:
         for o in values:  # the schema still checks each key and type
             OmegaConf.update(cfg, o.key_or_group, o.value(), merge=False)
     except Exception:  # anything unusual: let Hydra compose it whole
+        del _memo[base]  # it may be half updated
         return compose("config", overrides=overrides)
     return cfg
 
@@ -120,7 +129,8 @@ def up_to_date(name: str, results: Path) -> int:
         for overrides in sweep_jobs(name, results):
             cfg = job_config(overrides)
             key = run_key(
-                build_scenario(cfg), {**sim_settings(cfg), "export": export_settings(cfg)}
+                build_scenario(cfg),
+                {**sim_settings(cfg), "export": export_settings(cfg, sweep=True)},
             )
             summary, problem = cache.check(key)
             if summary is None:
