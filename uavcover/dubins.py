@@ -150,18 +150,15 @@ def end_pose(segments, start, radius_m: float) -> tuple[float, float, float]:
     return pose
 
 
-def to_point_length(pose, point, radius_m: float) -> float:
-    """Length of the shortest bounded-curvature path from ``pose`` to a point, any arrival
-    heading: a turn towards it, then straight (CS; Dubins 1957, free final heading) [m].
-
-    If the point lies inside both turning circles (close beside the vehicle), a CS path
-    does not exist; a full circle plus the distance is returned as a safe upper bound.
-    """
+def to_point(pose, point, radius_m: float) -> DubinsPath | None:
+    """The shortest bounded-curvature path from ``pose`` to a point, any arrival heading: a
+    turn towards it, then straight (CS; Dubins 1957, free final heading); None if the point
+    lies inside both turning circles (close beside the vehicle), where no CS path exists."""
     x, y, psi = pose
     px, py = point
     s, c = math.sin(psi), math.cos(psi)
-    best = math.inf
-    for sign in (1.0, -1.0):  # left (omega > 0, towards +y), right
+    best = None
+    for sign, kind in ((1.0, "L"), (-1.0, "R")):  # left (omega > 0, towards +y), right
         cx, cy = x - sign * radius_m * s, y + sign * radius_m * c
         d = math.hypot(px - cx, py - cy)
         if d < radius_m:
@@ -171,7 +168,23 @@ def to_point_length(pose, point, radius_m: float) -> float:
         arc = ((at - a0) * sign) % TWO_PI
         if arc > TWO_PI - 1e-9:  # a point dead ahead: no turn, not a full circle
             arc = 0.0
-        best = min(best, radius_m * arc + math.sqrt(d * d - radius_m * radius_m))
-    if math.isinf(best):
-        best = TWO_PI * radius_m + math.hypot(px - x, py - y)
+        path = DubinsPath(
+            (x, y, psi),
+            radius_m,
+            (Segment(kind, radius_m * arc), Segment("S", math.sqrt(d * d - radius_m * radius_m))),
+        )
+        if best is None or path.length_m < best.length_m:
+            best = path
     return best
+
+
+def to_point_length(pose, point, radius_m: float) -> float:
+    """Length of ``to_point``'s path: a turn towards the point, then straight [m].
+
+    If the point lies inside both turning circles (close beside the vehicle), a CS path
+    does not exist; a full circle plus the distance is returned as a safe upper bound.
+    """
+    path = to_point(pose, point, radius_m)
+    if path is None:
+        return TWO_PI * radius_m + math.hypot(point[0] - pose[0], point[1] - pose[1])
+    return path.length_m

@@ -20,7 +20,14 @@ from ..kinematics import TurnModel
 from ..objective import Outcome
 from ..params import G_M_S2, ParameterError, Pose, Scenario
 from .base import Decision
-from .survey import HOLE_FILL_FRACTION, SAMPLE_M, PatternBuilder, SurveySettings, allowed_area
+from .survey import (
+    HOLE_FILL_FRACTION,
+    SAMPLE_M,
+    PatternBuilder,
+    RefPath,
+    SurveySettings,
+    allowed_area,
+)
 
 TRACK_OMEGA_N = 0.25
 """Natural frequency of the follower's error dynamics [rad/s]: slow against the 0.5 s
@@ -28,6 +35,65 @@ guidance step (the command is held over it) and fast against a lane (about 50 s 
 
 TRACK_ZETA = 0.8
 """Damping ratio of the follower's error dynamics [-]."""
+
+
+def steer(
+    path: RefPath,
+    i: int,
+    state: Pose,
+    exit_xy: tuple[float, float],
+    turn: TurnModel,
+    speed_m_s: float,
+    bound_rad_s: float,
+    step_s: float,
+) -> tuple[int, float]:
+    """The follower's command from ``state`` along ``path``: the path's sample nearest the
+    vehicle (searched a few steps on from sample ``i``, so the path is never flown backwards)
+    and the turn rate that tracks it (``track_rate``), or past the path's end the rate that
+    turns straight for the exit; clipped to the bound [rad/s]."""
+    speed = speed_m_s
+    window = int(4 * speed * step_s / SAMPLE_M) + 10
+    j = slice(i, min(len(path.x), i + window))
+    d = np.hypot(path.x[j] - state.x_m, path.y[j] - state.y_m)
+    i = i + int(np.argmin(d))
+    if i >= len(path.x) - 2:  # past the end of the path: straight for the exit
+        tx, ty = exit_xy
+        eta = math.atan2(ty - state.y_m, tx - state.x_m) - state.psi_rad
+        eta = math.atan2(math.sin(eta), math.cos(eta))
+        dist = max(math.hypot(tx - state.x_m, ty - state.y_m), 1.0)
+        omega = 2 * speed * math.sin(eta) / dist
+    else:
+        omega = track_rate(path, i, state, turn, speed, bound_rad_s, step_s)
+    return i, float(np.clip(omega, -bound_rad_s, bound_rad_s))
+
+
+def track_rate(
+    path: RefPath,
+    i: int,
+    state: Pose,
+    turn: TurnModel,
+    speed_m_s: float,
+    bound_rad_s: float,
+    step_s: float,
+) -> float:
+    """The path's own turn rate over the next step plus a correction of the cross-track
+    and heading errors: e_y' = v sin e_psi, e_psi' = w - w_path closed with natural
+    frequency ``TRACK_OMEGA_N`` and damping ``TRACK_ZETA`` [rad/s]."""
+    p, speed = path, speed_m_s
+    # the rate the path turns at over the step the command is held, led by half the
+    # time the turn model takes to roll into a turn at the bound
+    bank = math.atan(bound_rad_s * speed / G_M_S2)
+    lead = int(0.5 * turn.roll_time_s(0.0, bank) * speed / SAMPLE_M)
+    n = max(2, int(speed * step_s / SAMPLE_M))
+    ahead = slice(min(i + lead, len(p.x) - 1), min(len(p.x), i + lead + n))
+    w_path = float(np.mean(p.omega[ahead]))
+    k = min(i, len(p.x) - 2)
+    hx, hy = p.x[k + 1] - p.x[k], p.y[k + 1] - p.y[k]
+    h = math.atan2(hy, hx)
+    e_y = -(state.x_m - p.x[k]) * math.sin(h) + (state.y_m - p.y[k]) * math.cos(h)
+    e_psi = math.atan2(math.sin(state.psi_rad - h), math.cos(state.psi_rad - h))
+    wn, zeta = TRACK_OMEGA_N, TRACK_ZETA
+    return w_path - 2 * zeta * wn * e_psi - wn**2 / speed * e_y
 
 
 class SurveyPlanner:
@@ -111,45 +177,16 @@ class SurveyPlanner:
         self.path, self.unused, self._s, self._i = path, unused, path.s, 0
         return True
 
-    def _track(self, state: Pose) -> float:
-        """The path's own turn rate over the next step plus a correction of the cross-track
-        and heading errors: e_y' = v sin e_psi, e_psi' = w - w_path closed with natural
-        frequency ``TRACK_OMEGA_N`` and damping ``TRACK_ZETA`` [rad/s]."""
-        p, i = self.path, self._i
-        # the rate the path turns at over the step the command is held, led by half the
-        # time the turn model takes to roll into a turn at the bound
-        bank = math.atan(self.bound * self.speed / G_M_S2)
-        lead = int(0.5 * self.turn.roll_time_s(0.0, bank) * self.speed / SAMPLE_M)
-        n = max(2, int(self.speed * self.step_s / SAMPLE_M))
-        ahead = slice(min(i + lead, len(p.x) - 1), min(len(p.x), i + lead + n))
-        w_path = float(np.mean(p.omega[ahead]))
-        k = min(i, len(p.x) - 2)
-        hx, hy = p.x[k + 1] - p.x[k], p.y[k + 1] - p.y[k]
-        h = math.atan2(hy, hx)
-        e_y = -(state.x_m - p.x[k]) * math.sin(h) + (state.y_m - p.y[k]) * math.cos(h)
-        e_psi = math.atan2(math.sin(state.psi_rad - h), math.cos(state.psi_rad - h))
-        wn, zeta = TRACK_OMEGA_N, TRACK_ZETA
-        return w_path - 2 * zeta * wn * e_psi - wn**2 / self.speed * e_y
-
     def decide(self, state: Pose, energy_j: float, time_s: float) -> Decision:
-        """The tracking command along the reference path (``_track``)."""
+        """The tracking command along the reference path (``steer``)."""
         to_exit_leg = self._s[max(self.path.exit_start - 1, 0)] - self._s[self._i]
         if to_exit_leg <= 2 * self.lookahead_m:  # still on the last leg, heading along it
             self._extend(state, energy_j, time_s)
         p = self.path
-        window = int(4 * self.speed * self.step_s / SAMPLE_M) + 10
-        j = slice(self._i, min(len(p.x), self._i + window))
-        d = np.hypot(p.x[j] - state.x_m, p.y[j] - state.y_m)
-        self._i = self._i + int(np.argmin(d))
-        if self._i >= len(p.x) - 2:  # past the end of the path: straight for the exit
-            tx, ty = self.scenario.exit_xy
-            eta = math.atan2(ty - state.y_m, tx - state.x_m) - state.psi_rad
-            eta = math.atan2(math.sin(eta), math.cos(eta))
-            dist = max(math.hypot(tx - state.x_m, ty - state.y_m), 1.0)
-            omega = 2 * self.speed * math.sin(eta) / dist
-        else:
-            omega = self._track(state)
-        omega = float(np.clip(omega, -self.bound, self.bound))
+        ex_xy = self.scenario.exit_xy
+        self._i, omega = steer(
+            p, self._i, state, ex_xy, self.turn, self.speed, self.bound, self.step_s
+        )
         homing = self._i >= p.exit_start
         steps = int(round(self.step_s / self.dt))
         x, y, psi, _ = self.turn.propagate(
@@ -161,4 +198,4 @@ class SurveyPlanner:
         return Decision(omega, 0.0, 0.0 if homing else 1.0, 1, outcome, x, y, psi, homing=homing)
 
 
-__all__ = ["SurveyPlanner"]
+__all__ = ["SurveyPlanner", "steer", "track_rate"]
