@@ -186,6 +186,11 @@ def paper_square_wkt() -> str:
     return f"POLYGON (({lo:g} {lo:g}, {hi:g} {lo:g}, {hi:g} {hi:g}, {lo:g} {hi:g}, {lo:g} {lo:g}))"
 
 
+HOMING_GUIDANCE_S = 0.5
+"""How often rhc's follower updates its command once it flies the path home with
+``exit_reserve=dubins`` [s]: the survey planners' default ``planner.guidance_s``."""
+
+
 @dataclass(frozen=True)
 class RhcSettings:
     """The paper's receding horizon (``planner=rhc``, Section 3): its step, candidate turn
@@ -237,6 +242,12 @@ class RhcSettings:
         """The planner's step: tau [s]."""
         return self.tau_s
 
+    @property
+    def shortest_step_s(self) -> float:
+        """The shortest step it takes [s]: tau, or with ``exit_reserve=dubins`` the
+        follower's ``HOMING_GUIDANCE_S`` once it flies the path home."""
+        return min(self.tau_s, HOMING_GUIDANCE_S) if self.exit_reserve == "dubins" else self.tau_s
+
 
 class StepSettings(Protocol):
     """What a planner's own settings tell the mission: how long one planning step is, and
@@ -246,6 +257,12 @@ class StepSettings(Protocol):
 
     @property
     def step_s(self) -> float: ...
+
+    @property
+    def shortest_step_s(self) -> float:
+        """The shortest step the planner may take [s] (``step_s`` if it never changes it):
+        ``Scenario.step_limit`` counts in it."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -437,7 +454,8 @@ class Scenario:
         bound that ends only a mission that outlives its budget (a bug), never a real one."""
         if self.max_steps is not None:
             return int(self.max_steps)
-        return int(math.ceil(2.0 * self.budget_s / self.step_s)) + STEP_LIMIT_SLACK
+        shortest = self.settings.step.shortest_step_s
+        return int(math.ceil(2.0 * self.budget_s / shortest)) + STEP_LIMIT_SLACK
 
     def _check_budget(self) -> None:
         """One planning step must fit in the budget (the battery's level-flight endurance,

@@ -14,16 +14,19 @@ import math
 import numpy as np
 import shapely
 from scipy.optimize import minimize_scalar
+from scipy.sparse.csgraph import dijkstra
 
+from .. import dubins
 from ..airspace import ROUTE_QUAD_SEGS, Airspace
 from ..coverage import CoverageMap, Window
-from ..dubins import to_point_length
 from ..energy import PowerModel
 from ..kinematics import TurnModel, bank_angle, load_factor
 from ..objective import Outcome, area_term, performance_index, priority
-from ..params import Pose, Scenario
+from ..params import HOMING_GUIDANCE_S, Pose, Scenario
 from ..regions import boundary_tolerance_m
 from .base import Decision, PlannerSpec
+from .follower import steer
+from .survey import SAMPLE_M, RefPath, _headings, _polyline_omega
 
 NO_FLY_TOUCH_M = 1e-3
 """Intrusion counted for a path that touches the keep-out without running inside it (its
@@ -33,11 +36,9 @@ length inside is 0) [m]: such a candidate is infeasible all the same."""
 HOMING_SLACK_STEPS = 1
 """Steps of flight at the rate bound's power (or time) the heading-aware exit reserve
 (``exit_reserve=dubins``) keeps beyond the way home it prices (the paper's straight one
-keeps none). The homing is flown as tau-long constant-rate arcs, replanned at the
-end of each, not as the turn-then-straight path the reserve assumes: the arc that turns the
-vehicle to face home cannot stop turning when it does (a whole step at the bound turns it
-by bound x tau, 265 deg at tau = 6 s), so it can gain nothing towards home; and since J
-picks the candidate that leaves just over the reserve, no other slack is left."""
+keeps none): what the follower's tracking of the path home (``lay_out_home``) and the
+6-DOF's roll into and out of the route's rounded corners add, which the reserve does not
+price."""
 
 
 class RecedingHorizonPlanner:
@@ -84,9 +85,12 @@ class RecedingHorizonPlanner:
         # the paper's straight reserve is the direct path's time alone (reading 6)
         self.slack_s = HOMING_SLACK_STEPS * self.tau if self.dubins_reserve else 0.0
         self.homing = False  # a decision has turned home: the mission ends at the exit
+        self.path_home: RefPath | None = None  # exit_reserve=dubins: the path flown home
+        self._i = 0  # the follower's sample on it
 
     def reference_xy(self) -> None:
-        """No path laid out in advance: the flown path is the plan."""
+        """No path laid out in advance (the path home is laid out only when it turns home):
+        the flown path is the plan."""
         return None
 
     def evaluate(
@@ -159,11 +163,14 @@ class RecedingHorizonPlanner:
 
         The route's first leg runs to its first node (the exit when it is in sight). With
         ``exit_reserve=straight`` (the paper's direct path, reading 6) t_exit is the routed
-        length flown at v, with no turn. With ``exit_reserve=dubins`` the vehicle first
-        turns to face the first node at the bound (the heading change over the bound, plus
-        the turn model's roll into that turn and out of it, none on the 3-DOF): t_exit is
-        the roll and the turn-then-straight path to the first node
-        (``dubins.to_point_length``), then the rest of the route, at v.
+        length flown at v, with no turn. With ``exit_reserve=dubins`` the reserve prices
+        the path ``lay_out_home`` lays out from the end pose, which the vehicle then flies:
+        it first turns to face the first node at the bound (plus the turn model's roll into
+        that turn and out of it, none on the 3-DOF) and flies straight to it
+        (``dubins.to_point``), then the rest of the route, its corners rounded at the bound
+        (``round_corners``): t_exit is the roll and that length (the corners counted at the
+        route's, a little longer) at v, and the time at the bound is the roll, the turn's
+        arc and the corners' arcs (``WayHome.corner_arcs_m``) at v.
         """
         first, rest = self.exit_xy, 0.0
         if self.way_home is not None:
@@ -177,10 +184,16 @@ class RecedingHorizonPlanner:
         roll = self.turn.roll_time_s(
             float(bank_angle(omega_rad_s, self.speed)), phi
         ) + self.turn.roll_time_s(phi, 0.0)
-        t_turn = abs(turn) / self.turn_rate + roll
         if self.dubins_reserve:
-            reach = to_point_length((end[0], end[1], psi_rad), first, self.turn_m) + rest
-            return reach, reach / self.speed + roll, t_turn
+            path = dubins.to_point((end[0], end[1], psi_rad), first, self.turn_m)
+            if path is None:  # the node beside the vehicle: a full circle, then straight
+                arc = 2.0 * math.pi * self.turn_m
+                reach = arc + math.hypot(dx, dy) + rest
+            else:
+                arc, reach = path.segments[0].length_m, path.length_m + rest
+            if path is not None and rest > 0.0:  # the route's corners, rounded at the bound
+                arc += self.way_home.corner_arcs_m(first, path, self.turn_m)
+            return reach, reach / self.speed + roll, arc / self.speed + roll
         return distance, distance / self.speed, 0.0
 
     def reserve_j(self, t_exit_s: float, t_turn_s: float) -> float:
@@ -253,7 +266,10 @@ class RecedingHorizonPlanner:
         return max(float(np.min(inside)), NO_FLY_TOUCH_M)
 
     def decide(self, state: Pose, energy_j: float, time_s: float) -> Decision:
-        """Pick w for the next tau: best of the discrete set, or minimised over the range."""
+        """Pick w for the next tau: best of the discrete set, or minimised over the range;
+        once the path home is laid out (``exit_reserve=dubins``), the follower's command."""
+        if self.path_home is not None:
+            return self.follow_home(state, energy_j)
         window = self.coverage.window(state.x_m, state.y_m, self.reach_m)
         return self.decide_in(state, energy_j, time_s, window, self.coverage.uncovered_centroid())
 
@@ -284,7 +300,57 @@ class RecedingHorizonPlanner:
         cost, outcome, (x, y, psi) = memo[float(best)]
         s = 0.0 if outcome.arrival else priority(outcome.remaining, outcome.reserve)
         self.homing = self.homing or s == 0.0  # S of eqs. (9)-(10), boundary aside
+        if self.homing and self.dubins_reserve and not outcome.arrival:
+            # turn home along the path the reserve priced at the last step's end, here
+            self.path_home = self.lay_out_home(state)
+            self.step_s = HOMING_GUIDANCE_S
+            return self.follow_home(state, energy_j, len(memo))
         return Decision(float(best), cost, s, len(memo), outcome, x, y, psi, homing=s == 0.0)
+
+    # -- the path home (exit_reserve=dubins) ---------------------------------------------------
+    def lay_out_home(self, state: Pose) -> RefPath:
+        """The path home the heading-aware reserve prices from ``state``, sampled every
+        ``survey.SAMPLE_M``: the turn at the bound to face the route's first node and
+        straight to it (``dubins.to_point``), then the rest of the route with its corners
+        rounded at the bound (``round_corners``); (a node beside the vehicle, inside both
+        turning circles: straight ahead two turn radii first)."""
+        pose = (state.x_m, state.y_m, state.psi_rad)
+        route = np.array([self.exit_xy], dtype=float)
+        if self.way_home is not None:
+            leg = self.way_home.first_leg(pose[:2])
+            if leg is not None:
+                route = self.way_home.route_from(leg[0])
+        first = (float(route[0, 0]), float(route[0, 1]))
+        lead: list[dubins.Segment] = []
+        path = dubins.to_point(pose, first, self.turn_m)
+        if path is None:
+            lead = [dubins.Segment("S", 2.0 * self.turn_m)]
+            path = dubins.to_point(dubins.end_pose(lead, pose, self.turn_m), first, self.turn_m)
+        x, y, _ = dubins.sample([*lead, path.segments[0]], pose, self.turn_m, SAMPLE_M)
+        start = np.array([[x[-1], y[-1]]])  # where the turn ends and the straight begins
+        rx, ry = round_corners(np.vstack([start, route]), self.turn_m)
+        x, y = np.concatenate((x, rx[1:])), np.concatenate((y, ry[1:]))
+        keep = np.concatenate(([True], np.hypot(np.diff(x), np.diff(y)) > 1e-6))
+        x, y = x[keep], y[keep]
+        psi = _headings(x, y)
+        return RefPath(x, y, psi, _polyline_omega(x, y, psi, self.speed), 0, 0)
+
+    def follow_home(self, state: Pose, energy_j: float, evaluations: int = 1) -> Decision:
+        """The follower's command along the path home for the next ``HOMING_GUIDANCE_S``
+        (``follower.steer``), predicted on the 3-DOF; homing."""
+        p = self.path_home
+        bound = self.turn_rate
+        self._i, omega = steer(
+            p, self._i, state, self.exit_xy, self.turn, self.speed, bound, self.step_s
+        )
+        steps = int(round(self.step_s / self.dt))
+        x, y, psi, _ = self.turn.propagate(
+            state.x_m, state.y_m, state.psi_rad, omega, self.dt, steps, state.omega_rad_s
+        )
+        end = (float(x[-1]), float(y[-1]))
+        d_exit = math.hypot(end[0] - self.exit_xy[0], end[1] - self.exit_xy[1])
+        outcome = Outcome(0.0, end, energy_j, 0.0, d_exit, 0.0)
+        return Decision(omega, 0.0, 0.0, evaluations, outcome, x, y, psi, homing=True)
 
     def missed(self, memo: dict, best: float) -> bool:
         """Whether the continuous optimiser's rate ``best`` may be a local minimum, so that
@@ -337,6 +403,8 @@ class WayHome:
         rest = space.distance_to(self.goal, nodes)
         on = np.isfinite(rest)  # nodes from which the goal can be reached
         self.nodes, self.rest = nodes[on], rest[on]
+        self._next: np.ndarray | None = None  # each node's next on its route (-1: the goal)
+        self._arcs: np.ndarray | None = None  # the rounded corners' arcs after each node [m]
 
     def first_leg(self, point: tuple[float, float]) -> tuple[tuple[float, float], float] | None:
         """Where the shortest route from ``point`` to the goal first turns (the goal if it is
@@ -353,6 +421,111 @@ class WayHome:
         if not np.isfinite(length[j]):
             return None
         return (float(self.nodes[j, 0]), float(self.nodes[j, 1])), float(self.rest[j])
+
+    def _hops(self) -> np.ndarray:
+        if self._next is None:  # the route graph's shortest-path tree to the goal, once
+            graph = self.space._graph(np.vstack([self.goal, self.nodes]))
+            _, pred = dijkstra(graph, indices=0, return_predecessors=True)
+            self._next = pred[1:] - 1
+        return self._next
+
+    def _node(self, point: tuple[float, float]) -> int:
+        return int(np.argmin(np.hypot(self.nodes[:, 0] - point[0], self.nodes[:, 1] - point[1])))
+
+    def route_from(self, node: tuple[float, float]) -> np.ndarray:
+        """The route's points from ``node`` (a first leg's end, the goal or a node) to the
+        goal, both included, (k, 2) [m]: its length is ``first_leg``'s rest."""
+        if node == self.goal:
+            return np.array([self.goal])
+        hops, j, points = self._hops(), self._node(node), []
+        while j >= 0:
+            points.append(self.nodes[j])
+            j = int(hops[j])
+        return np.vstack([*points, self.goal])
+
+    def corner_arcs_m(self, node: tuple[float, float], path: dubins.DubinsPath, radius_m: float):
+        """Length of the arcs that round the route's corners from ``node`` on (``round_corners``)
+        when it is reached by the turn-then-straight ``path`` [m]: what the way home flies at
+        the rate bound beyond the turn to face ``node``."""
+        hops = self._hops()
+        if self._arcs is None:  # every node's corners after it, once
+            arcs = np.full(len(self.nodes), np.nan)
+
+            def after(j: int) -> float:
+                chain = [j]
+                while chain[-1] >= 0 and np.isnan(arcs[chain[-1]]):
+                    chain.append(int(hops[chain[-1]]))
+                total = 0.0 if chain[-1] < 0 else float(arcs[chain[-1]])
+                for a in reversed(chain[:-1]):
+                    b = int(hops[a])
+                    if b >= 0:
+                        c = self.nodes[hops[b]] if hops[b] >= 0 else self.goal
+                        total += corner(self.nodes[a], self.nodes[b], c, radius_m)[2]
+                    arcs[a] = total
+                return total
+
+            for j in range(len(self.nodes)):
+                after(j)
+            self._arcs = arcs
+        j = self._node(node)
+        nxt = self.nodes[hops[j]] if hops[j] >= 0 else self.goal
+        start = dubins.end_pose(path.segments[:1], path.start, path.radius_m)
+        return corner(start[:2], self.nodes[j], nxt, radius_m)[2] + float(self._arcs[j])
+
+
+def corner(a, b, c, radius_m: float) -> tuple[float, float, float]:
+    """The arc that rounds the corner b of the polyline a-b-c: how far before and after b
+    it touches the legs, its radius (``radius_m``, less where half the shorter leg cannot
+    hold it) and its length [m]."""
+    d_in = np.subtract(b, a)
+    d_out = np.subtract(c, b)
+    l_in, l_out = float(np.hypot(*d_in)), float(np.hypot(*d_out))
+    if l_in < 1e-9 or l_out < 1e-9:
+        return 0.0, 0.0, 0.0
+    turn = abs(
+        math.remainder(math.atan2(d_out[1], d_out[0]) - math.atan2(d_in[1], d_in[0]), 2 * math.pi)
+    )
+    half = math.tan(0.5 * turn)
+    if half < 1e-9:
+        return 0.0, 0.0, 0.0
+    tangent = min(radius_m * half, 0.5 * min(l_in, l_out))
+    r = tangent / half
+    return tangent, r, r * turn
+
+
+def round_corners(points: np.ndarray, radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """The polyline ``points`` (k, 2) with each inner corner rounded by ``corner``'s arc,
+    sampled every ``survey.SAMPLE_M`` (its ends included) [m]."""
+    xs, ys = [points[:1, 0]], [points[:1, 1]]
+    here = points[0]
+    for k in range(1, len(points)):
+        b = points[k]
+        if k == len(points) - 1:
+            tangent = 0.0
+        else:
+            tangent, r, length = corner(points[k - 1], b, points[k + 1], radius_m)
+        u_in = (b - points[k - 1]) / max(float(np.hypot(*(b - points[k - 1]))), 1e-9)
+        to = b - tangent * u_in  # the straight runs to the arc
+        n = max(1, int(math.ceil(float(np.hypot(*(to - here))) / SAMPLE_M)))
+        f = np.linspace(1.0 / n, 1.0, n)
+        xs.append(here[0] + f * (to[0] - here[0]))
+        ys.append(here[1] + f * (to[1] - here[1]))
+        here = to
+        if tangent > 0.0:
+            u_out = (points[k + 1] - b) / float(np.hypot(*(points[k + 1] - b)))
+            sign = 1.0 if u_in[0] * u_out[1] - u_in[1] * u_out[0] > 0 else -1.0
+            h0 = math.atan2(u_in[1], u_in[0])
+            m = max(1, int(math.ceil(length / SAMPLE_M)))
+            ax, ay, _ = dubins.advance(
+                (float(to[0]), float(to[1]), h0),
+                "L" if sign > 0 else "R",
+                np.linspace(length / m, length, m),
+                r,
+            )
+            xs.append(ax)
+            ys.append(ay)
+            here = np.array([ax[-1], ay[-1]])
+    return np.concatenate(xs), np.concatenate(ys)
 
 
 def way_home(region, airspace: Airspace, scenario: Scenario) -> WayHome | None:

@@ -70,6 +70,11 @@ class SurveySettings:
         """The follower's step: ``guidance_s`` [s]."""
         return self.guidance_s
 
+    @property
+    def shortest_step_s(self) -> float:
+        """Every step is ``guidance_s`` [s]."""
+        return self.guidance_s
+
     def spacing_m(self, radius_m: float) -> float:
         """Distance between neighbouring lanes or rings for a footprint of radius r [m]."""
         return 2.0 * radius_m * (1.0 - self.side_overlap_pct / 100.0)
