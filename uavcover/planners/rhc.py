@@ -185,14 +185,15 @@ class RecedingHorizonPlanner:
             float(bank_angle(omega_rad_s, self.speed)), phi
         ) + self.turn.roll_time_s(phi, 0.0)
         if self.dubins_reserve:
-            path = dubins.to_point((end[0], end[1], psi_rad), first, self.turn_m)
-            if path is None:  # the node beside the vehicle: a full circle, then straight
+            path = self.first_path((end[0], end[1], psi_rad), first, rest)
+            if path is None:  # the exit beside the vehicle: a full circle, then straight
                 arc = 2.0 * math.pi * self.turn_m
-                reach = arc + math.hypot(dx, dy) + rest
+                reach = arc + math.hypot(dx, dy)
             else:
-                arc, reach = path.segments[0].length_m, path.length_m + rest
-            if path is not None and rest > 0.0:  # the route's corners, rounded at the bound
-                arc += self.way_home.corner_arcs_m(first, path, self.turn_m)
+                arc = sum(seg.length_m for seg in path.segments if seg.kind != "S")
+                reach = path.length_m + rest
+            if rest > 0.0:  # the route's corners after its first node, rounded at the bound
+                arc += self.way_home.corner_arcs_m(first, self.turn_m)
             return reach, reach / self.speed + roll, arc / self.speed + roll
         return distance, distance / self.speed, 0.0
 
@@ -308,6 +309,17 @@ class RecedingHorizonPlanner:
         return Decision(float(best), cost, s, len(memo), outcome, x, y, psi, homing=s == 0.0)
 
     # -- the path home (exit_reserve=dubins) ---------------------------------------------------
+    def first_path(self, pose, first: tuple[float, float], rest: float):
+        """The first leg of the path home from ``pose`` at the bound: to the exit in sight,
+        the turn to face it and straight (``dubins.to_point``; None beside it); to a route
+        node, the shortest Dubins path that passes it heading for the route's next point
+        (a turn and straight alone could reach it heading away, with no room to turn)."""
+        if rest == 0.0:
+            return dubins.to_point(pose, first, self.turn_m)
+        nx, ny = self.way_home.after(first)
+        heading = math.atan2(ny - first[1], nx - first[0])
+        return dubins.shortest(pose, (first[0], first[1], heading), self.turn_m)
+
     def lay_out_home(self, state: Pose) -> RefPath:
         """The path home the heading-aware reserve prices from ``state``, sampled every
         ``survey.SAMPLE_M``: the turn at the bound to face the route's first node and
@@ -315,20 +327,19 @@ class RecedingHorizonPlanner:
         rounded at the bound (``round_corners``); (a node beside the vehicle, inside both
         turning circles: straight ahead two turn radii first)."""
         pose = (state.x_m, state.y_m, state.psi_rad)
-        route = np.array([self.exit_xy], dtype=float)
+        route, rest = np.array([self.exit_xy], dtype=float), 0.0
         if self.way_home is not None:
             leg = self.way_home.first_leg(pose[:2])
             if leg is not None:
-                route = self.way_home.route_from(leg[0])
+                route, rest = self.way_home.route_from(leg[0]), leg[1]
         first = (float(route[0, 0]), float(route[0, 1]))
         lead: list[dubins.Segment] = []
-        path = dubins.to_point(pose, first, self.turn_m)
+        path = self.first_path(pose, first, rest)
         if path is None:
             lead = [dubins.Segment("S", 2.0 * self.turn_m)]
             path = dubins.to_point(dubins.end_pose(lead, pose, self.turn_m), first, self.turn_m)
-        x, y, _ = dubins.sample([*lead, path.segments[0]], pose, self.turn_m, SAMPLE_M)
-        start = np.array([[x[-1], y[-1]]])  # where the turn ends and the straight begins
-        rx, ry = round_corners(np.vstack([start, route]), self.turn_m)
+        x, y, _ = dubins.sample([*lead, *path.segments], pose, self.turn_m, SAMPLE_M)
+        rx, ry = round_corners(route, self.turn_m)
         x, y = np.concatenate((x, rx[1:])), np.concatenate((y, ry[1:]))
         keep = np.concatenate(([True], np.hypot(np.diff(x), np.diff(y)) > 1e-6))
         x, y = x[keep], y[keep]
@@ -443,10 +454,15 @@ class WayHome:
             j = int(hops[j])
         return np.vstack([*points, self.goal])
 
-    def corner_arcs_m(self, node: tuple[float, float], path: dubins.DubinsPath, radius_m: float):
-        """Length of the arcs that round the route's corners from ``node`` on (``round_corners``)
-        when it is reached by the turn-then-straight ``path`` [m]: what the way home flies at
-        the rate bound beyond the turn to face ``node``."""
+    def after(self, node: tuple[float, float]) -> tuple[float, float]:
+        """The route's point after ``node`` (a node or the goal)."""
+        j = int(self._hops()[self._node(node)])
+        return self.goal if j < 0 else (float(self.nodes[j, 0]), float(self.nodes[j, 1]))
+
+    def corner_arcs_m(self, node: tuple[float, float], radius_m: float) -> float:
+        """Length of the arcs that round the route's corners after ``node`` (``round_corners``
+        at ``radius_m``, the same for every call) [m]: what the way home flies at the rate
+        bound past its first node."""
         hops = self._hops()
         if self._arcs is None:  # every node's corners after it, once
             arcs = np.full(len(self.nodes), np.nan)
@@ -467,10 +483,7 @@ class WayHome:
             for j in range(len(self.nodes)):
                 after(j)
             self._arcs = arcs
-        j = self._node(node)
-        nxt = self.nodes[hops[j]] if hops[j] >= 0 else self.goal
-        start = dubins.end_pose(path.segments[:1], path.start, path.radius_m)
-        return corner(start[:2], self.nodes[j], nxt, radius_m)[2] + float(self._arcs[j])
+        return float(self._arcs[self._node(node)])
 
 
 def corner(a, b, c, radius_m: float) -> tuple[float, float, float]:
