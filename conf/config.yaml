@@ -10,6 +10,7 @@ defaults:
   - constraint: energy
   - power: maneuver
   - sim: sixdof
+  - sensor: disk
   - planner: rhc
   - _self_
   - experiment: null  # a sweep of conf/experiment/, e.g. uavcover -m experiment=fig12

@@ -8,7 +8,7 @@ validated ``Scenario``; every bad value raises ``ParameterError`` naming the fie
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Optional
 
 import numpy as np
@@ -19,6 +19,7 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 from .params import (
     PAPER_DISCRETE_SET_RAD_S,
     Battery,
+    Camera,
     ParameterError,
     PlannerSettings,
     Pose,
@@ -74,14 +75,37 @@ class VehicleConf:
 
 @dataclass
 class SensorConf:
-    """The ``sensor`` keys: a nadir camera with a circular footprint (Table 1).
+    """The ``sensor`` group: the paper's circular footprint (sensor=disk, Table 1) or a
+    nadir frame camera (sensor=camera) at ``sim.altitude_m``, its long side across the
+    track; each option reads its own keys and ignores the other's.
 
     Attributes
     ----------
-    radius_m : [m] radius r of the footprint on the ground; the swept width is 2 r.
+    kind : [choice] disk (the paper's footprint of radius r) or camera (a rectangle from
+        the camera's geometry); the group's option.
+    radius_m : [m] radius r of the footprint on the ground; the swept width is 2 r (disk).
+    sensor_width_mm : [mm] the camera sensor's long side, across the track (camera).
+    sensor_height_mm : [mm] the camera sensor's short side, along the track (camera).
+    focal_length_mm : [mm] the lens's focal length f; the footprint is h w / f across by h
+        h_s / f along at h = sim.altitude_m (camera).
+    image_width_px : [px] image width along the sensor's long side; GSD = 100 h w / (f
+        image_width_px) [cm/px] (camera).
+    image_height_px : [px] image height along the sensor's short side (camera).
+    frontlap_pct : [%] overlap of consecutive photos along the track; sets the trigger
+        distance, along (1 - frontlap / 100) (camera).
+    sidelap_pct : [%] overlap of neighbouring lanes; the surveys' lane spacing is swath (1 -
+        sidelap / 100), planner.side_overlap_pct then does not apply (camera).
     """
 
+    kind: str = MISSING
     radius_m: float = Sensor.radius_m
+    sensor_width_mm: float = Camera.sensor_width_mm
+    sensor_height_mm: float = Camera.sensor_height_mm
+    focal_length_mm: float = Camera.focal_length_mm
+    image_width_px: int = Camera.image_width_px
+    image_height_px: int = Camera.image_height_px
+    frontlap_pct: float = Camera.frontlap_pct
+    sidelap_pct: float = Camera.sidelap_pct
 
 
 @dataclass
@@ -374,7 +398,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         OmegaConf.structured(cfg) if not isinstance(cfg, DictConfig) else cfg, resolve=True
     )
     vehicle = Vehicle(**{k: _finite(v, f"vehicle.{k}") for k, v in c["vehicle"].items()})
-    sensor = Sensor(**{k: _finite(v, f"sensor.{k}") for k, v in c["sensor"].items()})
+    sensor = _sensor(c["sensor"], c["sim"]["altitude_m"])
     battery = Battery(**{k: _finite(v, f"battery.{k}") for k, v in c["battery"].items()})
     tr, cost, con, pw = c["turn_rates"], c["cost"], c["constraint"], c["power"]
     bound = tr.get("bound_rad_s")
@@ -448,6 +472,22 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         scenario_index=index,
         scenario_seed=seed,
     )
+
+
+CAMERA_KEYS = tuple(f.name for f in fields(Camera) if f.name != "altitude_m")
+
+
+def _sensor(node: dict, altitude_m) -> Sensor | Camera:
+    """The ``sensor`` group's option: the disc, or the camera at the mission altitude."""
+    kind = node["kind"]
+    if kind == "disk":
+        return Sensor(radius_m=_finite(node["radius_m"], "sensor.radius_m"))
+    if kind == "camera":
+        values = {k: _finite(node[k], f"sensor.{k}") for k in CAMERA_KEYS}
+        for k in ("image_width_px", "image_height_px"):
+            values[k] = whole_number(values[k], f"sensor.{k}", 1)
+        return Camera(**values, altitude_m=_finite(altitude_m, "sim.altitude_m"))
+    raise ParameterError(f"sensor={kind!r}: must be one of camera, disk")
 
 
 def whole_number(value, key: str, least: int) -> int:

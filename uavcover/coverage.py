@@ -64,6 +64,13 @@ def sweep(x_m: np.ndarray, y_m: np.ndarray, radius_m: float) -> shapely.Polygon:
     return shapely.LineString(coords).buffer(radius_m, quad_segs=QUAD_SEGS)
 
 
+def _sweep(footprint, x_m, y_m, psi_rad) -> shapely.Polygon:
+    """The sweep of a disc of radius ``footprint`` [m], or of a footprint object."""
+    if hasattr(footprint, "sweep"):
+        return footprint.sweep(x_m, y_m, psi_rad)
+    return sweep(x_m, y_m, footprint)
+
+
 SWEEP_CHUNK = 128
 """A path of more samples than this is buffered in pieces of this many segments and their union
 taken: the same area (to rounding), but GEOS's buffer of one long line that winds over itself
@@ -81,11 +88,13 @@ class Window:
 
     uncovered: BaseGeometry
 
-    def new_area(self, x_m: np.ndarray, y_m: np.ndarray, radius_m: float) -> float:
-        """Area a path would newly cover, |sweep(path) n Omega(k-1)| [m^2]."""
+    def new_area(self, x_m: np.ndarray, y_m: np.ndarray, radius_m, psi_rad=None) -> float:
+        """Area a path would newly cover, |sweep(path) n Omega(k-1)| [m^2]; ``radius_m`` is
+        the disc's radius [m] or a ``footprint`` (which sweeps the headings ``psi_rad``)."""
         if self.uncovered.is_empty:
             return 0.0
-        return float(shapely.intersection(sweep(x_m, y_m, radius_m), self.uncovered).area)
+        seen = _sweep(radius_m, x_m, y_m, psi_rad)
+        return float(shapely.intersection(seen, self.uncovered).area)
 
     def new_areas(self, swept: np.ndarray) -> np.ndarray:
         """``new_area`` for an array of swept polygons at once [m^2]."""
@@ -101,9 +110,11 @@ class CoverageMap:
     is exactly the uncovered area, and its centroid is the area-weighted mean of theirs.
     """
 
-    def __init__(self, region: BaseGeometry, radius_m: float, tile_m: float = TILE_M) -> None:
+    def __init__(self, region: BaseGeometry, radius_m, tile_m: float = TILE_M) -> None:
         self.region = region
-        self.radius_m = float(radius_m)
+        # the disc's radius [m], or a footprint (``footprint.Disk`` or ``.Rectangle``)
+        self.footprint = radius_m if hasattr(radius_m, "sweep") else None
+        self.radius_m = float(radius_m) if self.footprint is None else self.footprint.half_width_m
         self.region_area_m2 = float(region.area)
         shapely.prepare(self.region)
         minx, miny, maxx, maxy = region.bounds
@@ -165,9 +176,10 @@ class CoverageMap:
         shapely.prepare(local)
         return Window(local)
 
-    def add(self, x_m: np.ndarray, y_m: np.ndarray) -> float:
-        """Cover the sweep of a flown path; returns the area newly covered [m^2]."""
-        seen = sweep(x_m, y_m, self.radius_m)
+    def add(self, x_m: np.ndarray, y_m: np.ndarray, psi_rad=None) -> float:
+        """Cover the sweep of a flown path (headings ``psi_rad`` [rad] for a footprint that
+        turns with them); returns the area newly covered [m^2]."""
+        seen = _sweep(self.footprint or self.radius_m, x_m, y_m, psi_rad)
         idx = self._tree.query(seen)
         idx = idx[self._areas[idx] > 0]
         if not len(idx):

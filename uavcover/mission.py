@@ -17,6 +17,7 @@ import shapely
 from .airspace import Airspace, build_region
 from .coverage import QUAD_SEGS, CoverageMap, Window, sweep
 from .energy import PowerModel, drain
+from .footprint import Disk, prefix_new_areas
 from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
 from .planners import StepPlanner, make_planner
@@ -80,14 +81,15 @@ def run_mission(
     started = time.perf_counter()
     s = scenario.settings
     region = build_region(scenario)
-    coverage = CoverageMap(region, scenario.sensor.radius_m)
+    footprint = scenario.footprint
+    coverage = CoverageMap(region, footprint)
     executor = executor or KinematicExecutor(scenario.vehicle.speed_m_s)
     planner = planner or make_planner(scenario, coverage, executor.turn_model)
     power = PowerModel.build(scenario.vehicle, scenario.battery, s.power_mode, s.power_law)
     airspace = Airspace.build(scenario)
     e = scenario.entry
     executor.start(e.x_m, e.y_m, e.psi_rad)
-    r = scenario.sensor.radius_m
+    r = footprint.reach_m  # the window round a step holds all its footprint sees
 
     state, energy, t = e, scenario.battery.usable_energy_j, 0.0
     homing, reason = False, "max_steps"
@@ -130,8 +132,12 @@ def run_mission(
         fy = np.concatenate(([state.y_m], flight["y_m"][:n]))
         before = coverage.covered_area_m2
         local = coverage.window_box(fx.min() - r, fy.min() - r, fx.max() + r, fy.max() + r)
-        prefix = _prefix_new_area(fx, fy, r, local)
-        new = coverage.add(fx, fy)
+        fpsi = np.concatenate(([state.psi_rad], flight["psi_rad"][:n]))
+        if isinstance(footprint, Disk):
+            prefix = _prefix_new_area(fx, fy, r, local)
+        else:
+            prefix = prefix_new_areas(footprint, fx, fy, fpsi, local)
+        new = coverage.add(fx, fy, fpsi)
         prefix[-1] = new  # the global update is the reference; prefixes only fill in between
         no_fly_m += airspace.inside_m(fx, fy)
         for name, values in flight.items():

@@ -129,6 +129,89 @@ class Sensor:
         _require(self.radius_m > 0, "sensor.radius_m", "> 0 [m]", self.radius_m)
 
 
+OVERLAP_MAX_PCT = 95.0
+"""Largest camera frontlap or sidelap [%]: at 100 % the photos (or lanes) never advance."""
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A nadir (gimbaled) frame camera flown at ``altitude_m``: a rectangular footprint whose
+    long side (the sensor's width) lies across the track, ``sensor=camera``.
+
+    The defaults are a 1" sensor with an 8.8 mm lens, 20 MP: DJI's Phantom 4 Pro camera
+    (FC6310), the body in QGroundControl's and Pix4D's camera lists; 75 % frontlap and 70 %
+    sidelap are common survey defaults (docs/reproduction.md, parameter table).
+
+    Attributes
+    ----------
+    sensor_width_mm, sensor_height_mm : the sensor's long and short sides [mm].
+    focal_length_mm : the lens's focal length f [mm].
+    image_width_px, image_height_px : the image's size along those sides [px].
+    frontlap_pct : overlap of consecutive photos along the track [%].
+    sidelap_pct : overlap of neighbouring lanes' footprints across the track [%].
+    altitude_m : height above the ground the footprint is taken at (``sim.altitude_m``) [m].
+    """
+
+    sensor_width_mm: float = 13.2
+    sensor_height_mm: float = 8.8
+    focal_length_mm: float = 8.8
+    image_width_px: int = 5472
+    image_height_px: int = 3648
+    frontlap_pct: float = 75.0
+    sidelap_pct: float = 70.0
+    altitude_m: float = 121.92
+
+    def __post_init__(self) -> None:
+        for name in ("sensor_width_mm", "sensor_height_mm", "focal_length_mm"):
+            value = getattr(self, name)
+            _require(value > 0, f"sensor.{name}", "> 0 [mm]", value)
+        for name in ("image_width_px", "image_height_px"):
+            value = getattr(self, name)
+            whole = not isinstance(value, bool) and value == int(value)
+            _require(whole and value >= 1, f"sensor.{name}", "an integer >= 1 [px]", value)
+        for name in ("frontlap_pct", "sidelap_pct"):
+            value = getattr(self, name)
+            _require(
+                0 <= value <= OVERLAP_MAX_PCT,
+                f"sensor.{name}",
+                f"in [0, {OVERLAP_MAX_PCT:g}] [%]",
+                value,
+            )
+        _require(
+            self.altitude_m > 0, "sim.altitude_m", "> 0 [m] (the camera's height)", self.altitude_m
+        )
+
+    @property
+    def swath_m(self) -> float:
+        """Footprint across the track, h w / f [m] (the sensor's long side across)."""
+        return self.altitude_m * self.sensor_width_mm / self.focal_length_mm
+
+    @property
+    def along_m(self) -> float:
+        """Footprint along the track, h h_s / f [m]."""
+        return self.altitude_m * self.sensor_height_mm / self.focal_length_mm
+
+    @property
+    def gsd_cm_px(self) -> float:
+        """Ground sample distance, 100 h w / (f n_px) [cm/px] (across the track)."""
+        return 100.0 * self.swath_m / self.image_width_px
+
+    @property
+    def trigger_distance_m(self) -> float:
+        """Distance between photos for the frontlap, along (1 - frontlap / 100) [m]."""
+        return self.along_m * (1.0 - self.frontlap_pct / 100.0)
+
+    @property
+    def lane_spacing_m(self) -> float:
+        """Distance between neighbouring lanes for the sidelap, swath (1 - sidelap / 100) [m]."""
+        return self.swath_m * (1.0 - self.sidelap_pct / 100.0)
+
+    def photo_count(self, distance_m: float) -> int:
+        """Photos taken over ``distance_m`` [m] of path: one where triggering starts, then
+        one each trigger distance, floor(L / d) + 1."""
+        return int(math.floor(distance_m / self.trigger_distance_m + 1e-9)) + 1
+
+
 @dataclass(frozen=True)
 class Battery:
     """Battery of Table 1: what it stores and how much of it the motor delivers.
@@ -347,7 +430,7 @@ class Scenario:
     """Everything one mission needs: vehicle, sensor, battery, region, entry/exit, formulation."""
 
     vehicle: Vehicle = field(default_factory=Vehicle)
-    sensor: Sensor = field(default_factory=Sensor)
+    sensor: Sensor | Camera = field(default_factory=Sensor)
     battery: Battery = field(default_factory=Battery)
     settings: PlannerSettings = field(default_factory=PlannerSettings)
     region_wkt: str = field(default_factory=paper_square_wkt)
@@ -407,6 +490,13 @@ class Scenario:
         """One planning step [s]: the planner's own (tau for ``rhc``, ``planner.guidance_s``
         for a survey pattern)."""
         return self.settings.step.step_s
+
+    @property
+    def footprint(self):
+        """What the sensor sees as the vehicle flies (``footprint.Disk`` or ``.Rectangle``)."""
+        from .footprint import footprint_of
+
+        return footprint_of(self.sensor)
 
     @property
     def level_power_w(self) -> float:

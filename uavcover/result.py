@@ -11,8 +11,7 @@ from shapely.geometry.base import BaseGeometry
 
 from . import tracking
 from .airspace import Airspace
-from .coverage import sweep
-from .params import Scenario
+from .params import Camera, Scenario
 
 
 def _clearance(scenario: Scenario, x: np.ndarray, y: np.ndarray) -> float | None:
@@ -81,7 +80,7 @@ class MissionResult:
         """The trajectory, one row per integration step (the start state is row 0)."""
         e = self.scenario.entry
         seen = float(
-            sweep(np.array([e.x_m]), np.array([e.y_m]), self.scenario.sensor.radius_m)
+            self.scenario.footprint.sweep(np.array([e.x_m]), np.array([e.y_m]), e.psi_rad)
             .intersection(self.region)
             .area
         )
@@ -126,7 +125,7 @@ class MissionResult:
             "region_area_m2": float(self.region.area),
             "region_wkt": self.region.wkt,
             "no_fly_wkt": sc.no_fly_wkt,
-            "camera_radius_m": sc.sensor.radius_m,
+            "camera_radius_m": None if isinstance(sc.sensor, Camera) else sc.sensor.radius_m,
             "exit_distance_m": exit_d,
             "entry_x_m": sc.entry.x_m,
             "entry_y_m": sc.entry.y_m,
@@ -184,6 +183,8 @@ class MissionResult:
                     st.dt_s,
                 )
             )
+        if isinstance(sc.sensor, Camera):
+            out.update(camera_figures(sc.sensor, flown))
         out.update(envelope(tr, sc.vehicle.n_max, st.dt_s))
         if self.altitude_m is not None and "z_m" in tr and len(tr["z_m"]):
             out["max_altitude_error_m"] = float(np.max(np.abs(tr["z_m"] - self.altitude_m)))
@@ -192,6 +193,18 @@ class MissionResult:
             )
         out.update(self.labels)
         return out
+
+
+def camera_figures(camera: Camera, distance_flown_m: float) -> dict:
+    """What a survey pilot sets first, for ``sensor=camera`` (absent with the disc): the
+    ground sample distance [cm/px], the swath [m], the trigger distance [m] and the photos
+    over the flown path (one at its start, then one each trigger distance)."""
+    return {
+        "gsd_cm_px": camera.gsd_cm_px,
+        "swath_m": camera.swath_m,
+        "trigger_distance_m": camera.trigger_distance_m,
+        "photo_count": camera.photo_count(distance_flown_m),
+    }
 
 
 def envelope(trajectory: dict[str, np.ndarray], n_max: float, dt_s: float) -> dict:

@@ -97,7 +97,7 @@ def config_columns(cfg: DictConfig, scenario=None) -> dict:
         "tau_s": c["tau"],
         "dt_s": c["dt_s"],
         "speed_m_s": c["vehicle"]["speed_m_s"],
-        "camera_radius_m": c["sensor"]["radius_m"],
+        "camera_radius_m": c["sensor"]["radius_m"] if c["sensor"]["kind"] == "disk" else None,
         "duration_budget_s": con["duration_s"] if con["kind"] == "time" else None,
         "entry_x_m": c["mission"]["entry"]["x_m"],
         "entry_y_m": c["mission"]["entry"]["y_m"],

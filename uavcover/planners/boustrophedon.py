@@ -68,8 +68,10 @@ class BoustrophedonPlanner(SurveyPlanner):
     def plan(self, area: BaseGeometry, builder: PatternBuilder):
         """The reference path of the best layout (no legs left for later)."""
         sc = self.scenario
-        r = sc.sensor.radius_m
-        spacing = self.settings.spacing_m(r)
+        footprint = sc.footprint
+        r = footprint.half_width_m  # a camera's lanes are laid by half its swath
+        spacing = self.settings.lane_spacing_m(footprint)
+        inset = footprint.lane_inset_m(spacing)
         straight, turning = builder.budget.per_metre()
         prices = Prices(straight, turning, builder.radius_m)
         e = sc.entry
@@ -82,7 +84,7 @@ class BoustrophedonPlanner(SurveyPlanner):
             return layout_cost(layout, entry, sc.exit_xy, prices, airspace)
 
         def layout_at(deg: float, limit: float) -> tuple[float, Layout] | None:
-            cells = lane_cells(area, math.radians(deg), r, spacing, self.settings.min_lane_m)
+            cells = lane_cells(area, math.radians(deg), r, spacing, self.settings.min_lane_m, inset)
             if not cells:
                 return None
             order, options = Tour(cells, entry, sc.exit_xy, prices, airspace).best()
@@ -116,7 +118,7 @@ class BoustrophedonPlanner(SurveyPlanner):
         """The layout refitted until its sampled path (with its routed connections and leg
         home) costs what the budget allows, to within ``FIT_TOLERANCE``."""
         budget = builder.budget
-        region, r = self.coverage.region, self.scenario.sensor.radius_m
+        region, r = self.coverage.region, self.scenario.footprint.half_width_m
         full = replace(layout, shortened_m=0.0, cut=None, cut_fraction=1.0)
         path = self._sample(layout, builder, entry)
         target = budget.limit

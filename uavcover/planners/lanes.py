@@ -118,12 +118,18 @@ class Prices:
 
 
 def lane_cells(
-    area: BaseGeometry, angle_rad: float, radius_m: float, spacing_m: float, min_lane_m: float
+    area: BaseGeometry,
+    angle_rad: float,
+    radius_m: float,
+    spacing_m: float,
+    min_lane_m: float,
+    inset_m: float | None = None,
 ) -> list[Cell]:
     """The cells of the lanes in direction ``angle_rad`` (from the x axis) across ``area``.
 
-    Each lane piece stops sqrt(r^2 - (s/2)^2) short of the area's edge, where the footprint
-    still reaches the edge across the whole strip of width s it is responsible for.
+    Each lane piece stops ``inset_m`` short of the area's edge, by default sqrt(r^2 -
+    (s/2)^2), where a disc still reaches the edge across the whole strip of width s it is
+    responsible for (a camera's: half its footprint's length, ``footprint.Rectangle``).
     """
     deg = math.degrees(angle_rad)
     rot = affinity.rotate(area, -deg, origin=(0, 0))
@@ -135,7 +141,9 @@ def lane_cells(
         else int(math.ceil((height - 2 * radius_m) / spacing_m - 1e-9)) + 1
     )
     ys = [0.5 * (miny + maxy)] if n == 1 else list(np.linspace(miny + radius_m, maxy - radius_m, n))
-    inset = math.sqrt(max(radius_m**2 - (0.5 * spacing_m) ** 2, 0.0))
+    inset = (
+        math.sqrt(max(radius_m**2 - (0.5 * spacing_m) ** 2, 0.0)) if inset_m is None else inset_m
+    )
     lines = shapely.linestrings([[(minx - 1.0, y), (maxx + 1.0, y)] for y in ys])
     cuts = shapely.intersection(rot, lines)
     pieces: list[list[tuple[float, float]]] = []

@@ -54,7 +54,8 @@ class RecedingHorizonPlanner:
         self.coverage = coverage
         self.step_s = r.tau_s
         self.speed = scenario.vehicle.speed_m_s
-        self.radius = scenario.sensor.radius_m
+        self.footprint = scenario.footprint
+        self.radius = self.footprint.reach_m  # the farthest a candidate's footprint sees
         self.tau = r.tau_s
         self.dt = s.dt_s
         self.steps = s.steps_per_tau
@@ -109,7 +110,8 @@ class RecedingHorizonPlanner:
         )
         px = np.concatenate(([state.x_m], x))
         py = np.concatenate(([state.y_m], y))
-        new_area = window.new_area(px, py, self.radius)
+        ppsi = np.concatenate(([state.psi_rad], psi))
+        new_area = window.new_area(px, py, self.footprint, ppsi)
         end = (float(x[-1]), float(y[-1]))
         d_exit, t_exit, t_turn = self.home(end, float(psi[-1]), float(w[-1]))
         energy = self.scenario.settings.constraint == "energy"

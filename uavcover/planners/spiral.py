@@ -96,8 +96,9 @@ class SpiralPlanner(SurveyPlanner):
     TURN_ROOM = False
 
     def legs(self, area: BaseGeometry, builder: PatternBuilder) -> list:
-        r = self.scenario.sensor.radius_m
-        spacing = self.settings.spacing_m(r)
+        footprint = self.scenario.footprint
+        r = footprint.half_width_m  # a camera's rings are laid by half its swath
+        spacing = self.settings.lane_spacing_m(footprint)
         rings = spiral_legs(area, r, builder.radius_m, spacing)
         return rings + core_legs(area, rings, r, spacing, self.settings.min_lane_m)
 

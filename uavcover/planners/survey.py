@@ -74,6 +74,12 @@ class SurveySettings:
         """Distance between neighbouring lanes or rings for a footprint of radius r [m]."""
         return 2.0 * radius_m * (1.0 - self.side_overlap_pct / 100.0)
 
+    def lane_spacing_m(self, footprint) -> float:
+        """Distance between neighbouring lanes or rings for the scenario's footprint [m]: a
+        disc's 2 r (1 - side_overlap_pct / 100), a camera's swath (1 - sensor.sidelap_pct /
+        100), which ``side_overlap_pct`` does not change (``footprint``)."""
+        return footprint.lane_spacing_m(self.side_overlap_pct)
+
     @classmethod
     def from_conf(cls, node: dict) -> SurveySettings:
         """From the ``planner`` group's keys, checked."""
