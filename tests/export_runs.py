@@ -27,7 +27,14 @@ CASES = {  # name: overrides
         "export.end=rtl",
     ],
     "field_no_fly-spiral": ["region=field_no_fly", "planner=spiral", "sim=kinematic"],
+    f"{FIELD}-boustrophedon-camera": [
+        f"region={FIELD}",
+        "planner=boustrophedon",
+        "sim=kinematic",
+        "sensor=camera",
+    ],
 }
+CAMERA_TRIGGER = 206  # MAV_CMD_DO_SET_CAM_TRIGG_DIST
 
 
 def export_case(overrides: list[str], out_dir: Path) -> dict:

@@ -10,15 +10,17 @@ import socket
 import time
 
 import pytest
-from export_runs import CASES, FIELD, PLANNERS, export_all, plan
+from export_runs import CAMERA_TRIGGER, CASES, FIELD, PLANNERS, export_all, plan
 
 mavsdk = pytest.importorskip("mavsdk")
 from mavsdk.plugins.mission_raw import MissionRaw  # noqa: E402
 
 FENCE_INCLUSION_VERTEX = 5001  # MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION
 FENCE_EXCLUSION_VERTEX = 5002
-NAMES = [f"{FIELD}-{p}" for p in PLANNERS] + [f"{FIELD}-boustrophedon-rtl"]
-CLIENT_CASES = {n: CASES[n] for n in NAMES}  # each planner, and an RTL end
+NAMES = [f"{FIELD}-{p}" for p in PLANNERS] + [
+    f"{FIELD}-boustrophedon-{e}" for e in ("rtl", "camera")
+]
+CLIENT_CASES = {n: CASES[n] for n in NAMES}  # each planner, an RTL end, a camera
 CONNECT_TIMEOUT_S = 5.0
 
 
@@ -67,6 +69,12 @@ def test_mavsdk_imports_every_export_with_its_items_fence_takeoff_and_landing(mi
         assert len(items) == len(doc["mission"]["items"]), name
         commands = [i.command for i in items]
         assert commands[0] == 22 and items[0].z == pytest.approx(121.92, abs=1e-3), name
+        triggers = [i.param1 for i in items if i.command == CAMERA_TRIGGER]
+        if name.endswith("-camera"):  # on at the survey's start, off at its end
+            d = run["summary"]["trigger_distance_m"]
+            assert triggers == [pytest.approx(d, rel=1e-6), 0.0] and commands[1] == 206, name
+        else:
+            assert triggers == [], name
         if name.endswith("-rtl"):
             assert commands[-1] == 20, name
         else:

@@ -62,11 +62,13 @@ def test_the_field_has_no_fly_zones_as_exclusion_fences(runs):
 def test_a_plan_takes_off_surveys_and_lands_or_returns(runs):
     for name, run in runs.items():
         commands = [i["command"] for i in plan(run)["mission"]["items"]]
-        assert commands[0] == 22 and commands[1] == 16, name  # takeoff, then the survey
+        camera = name.endswith("-camera")  # the survey between trigger on and off (206)
+        assert commands[0] == 22 and commands[1 + camera] == 16, name  # takeoff, the survey
         if name.endswith("-rtl"):
             assert commands[-1] == 20 and 21 not in commands, name
         else:
-            assert commands[-3:] == [189, 31, 21], name  # land start, approach, land
+            assert commands[-3 - camera :] == [206] * camera + [189, 31, 21], name
+        assert commands.count(206) == 2 * camera, name
         survey = [i for i in plan(run)["mission"]["items"] if i["command"] in (22, 16)]
         assert all(i["params"][6] == run["export"]["altitude_m"] for i in survey), name
         land = plan(run)["mission"]["items"][-1]

@@ -21,6 +21,7 @@ MAV_CMD_NAV_LAND = 21
 MAV_CMD_NAV_TAKEOFF = 22
 MAV_CMD_NAV_LOITER_TO_ALT = 31
 MAV_CMD_DO_LAND_START = 189
+MAV_CMD_DO_SET_CAM_TRIGG_DIST = 206
 MAV_FRAME_GLOBAL = 0
 MAV_FRAME_MISSION = 2
 MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
@@ -80,6 +81,11 @@ def mav_items(route: Route, frame: LocalFrame) -> list[MavItem]:
             out.append(MavItem(MAV_CMD_NAV_LOITER_TO_ALT, rel, params))
         elif item.kind == "land":
             out.append(MavItem(MAV_CMD_NAV_LAND, rel, (0, 0, 0, NAN, lat, lon, 0)))
+        elif item.kind == "camera_trigger":
+            # distance [m] (0: stop), shutter time unset, one photo now when starting
+            trigger = 1 if item.distance_m > 0 else 0
+            params = (item.distance_m, 0, trigger, 0, 0, 0, 0)
+            out.append(MavItem(MAV_CMD_DO_SET_CAM_TRIGG_DIST, MAV_FRAME_MISSION, params))
         elif item.kind == "rtl":
             out.append(MavItem(MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_FRAME_MISSION, (0,) * 7))
         else:

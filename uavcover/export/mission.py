@@ -69,7 +69,8 @@ def build_mission(
     margin = float(export["fence_margin_m"])
     end = str(export["end"])
     wps = waypoints(path_xy[:, 0], path_xy[:, 1], float(export["waypoint_tolerance_m"]))
-    route = build_route(wps, altitude, turn_radius_m(summary), end)
+    trigger = summary.get("trigger_distance_m")  # a camera's (sensor=camera), else absent
+    route = build_route(wps, altitude, turn_radius_m(summary), end, trigger)
     base = shapely.unary_union([region, no_fly]) if not no_fly.is_empty else region
     legs = route.legs()
     flight = np.vstack([sample_points([legs, *route.expected_flight]), flown_xy])

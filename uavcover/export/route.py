@@ -13,6 +13,10 @@ whichever is nearer; the vehicle climbs along that leg. The end is either
 - ``rtl``: the survey to its last point, then ``RETURN_TO_LAUNCH`` (straight home at the
   return altitude, loitering over home).
 
+With a camera (``sensor=camera``) the survey is bracketed by camera items: distance
+triggering at the trigger distance once the takeoff item is reached, and off (distance 0)
+after the survey's last waypoint, before the landing or the return.
+
 ``expected_flight`` is everything the vehicle is expected to fly beyond the straight
 lines between items: the climb-out to full altitude, the loiter circles, the glide, the
 way home; the fence is grown to hold it (:mod:`.fence`).
@@ -41,13 +45,15 @@ ENDS = ("land", "rtl")
 @dataclass(frozen=True)
 class Item:
     """One mission item: ``kind`` is ``takeoff``, ``waypoint``, ``land_start``,
-    ``loiter_to_alt``, ``land`` or ``rtl``; ``xy`` [m] (None for rtl), ``alt_m`` [m] above
-    home, ``radius_m`` [m] for the loiter."""
+    ``loiter_to_alt``, ``land``, ``rtl`` or ``camera_trigger``; ``xy`` [m] (None for rtl
+    and the camera), ``alt_m`` [m] above home, ``radius_m`` [m] for the loiter,
+    ``distance_m`` [m] for the camera (0: stop triggering)."""
 
     kind: str
     xy: tuple[float, float] | None
     alt_m: float
     radius_m: float = 0.0
+    distance_m: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -95,9 +101,16 @@ def approach_m() -> float:
     return APPROACH_ALT_M / math.tan(math.radians(GLIDE_SLOPE_DEG))
 
 
-def build_route(wps: np.ndarray, altitude_m: float, turn_radius_m: float, end: str) -> Route:
+def build_route(
+    wps: np.ndarray,
+    altitude_m: float,
+    turn_radius_m: float,
+    end: str,
+    trigger_distance_m: float | None = None,
+) -> Route:
     """The mission over the thinned survey path ``wps`` (n >= 2, [m]) at ``altitude_m``
-    [m], loiters of ``turn_radius_m`` [m], ending by ``end`` (``land`` or ``rtl``)."""
+    [m], loiters of ``turn_radius_m`` [m], ending by ``end`` (``land`` or ``rtl``); with
+    ``trigger_distance_m`` [m] (a camera), the survey between camera trigger items."""
     wps = np.asarray(wps, dtype=float)
     s = arc_lengths(wps)
     total = s[-1]
@@ -116,7 +129,7 @@ def build_route(wps: np.ndarray, altitude_m: float, turn_radius_m: float, end: s
         keep = (s > s_takeoff) & (s < s_app)
         survey = [tuple(map(float, p)) for p in wps[keep]]
         land = (float(wps[-1, 0]), float(wps[-1, 1]))
-        items += [Item("waypoint", p, altitude_m) for p in survey]
+        items += _camera(trigger_distance_m, [Item("waypoint", p, altitude_m) for p in survey])
         items += [
             Item("land_start", app, 0.0),
             Item("loiter_to_alt", app, APPROACH_ALT_M, turn_radius_m),
@@ -126,10 +139,18 @@ def build_route(wps: np.ndarray, altitude_m: float, turn_radius_m: float, end: s
         flight += [circle(app, turn_radius_m), glide]
     elif end == "rtl":
         survey = [tuple(map(float, p)) for p in wps[s > s_takeoff]]
-        items += [Item("waypoint", p, altitude_m) for p in survey]
+        items += _camera(trigger_distance_m, [Item("waypoint", p, altitude_m) for p in survey])
         items.append(Item("rtl", None, altitude_m))
         flight += [shapely.LineString([survey[-1] if survey else takeoff, home])]
         flight.append(circle(home, turn_radius_m))
     else:
         raise ValueError(f"end={end!r}: allowed: {', '.join(ENDS)}")
     return Route(home, tuple(items), tuple(flight))
+
+
+def _camera(trigger_distance_m: float | None, survey: list[Item]) -> list[Item]:
+    """The survey's items, between distance triggering on and off when there is a camera."""
+    if trigger_distance_m is None:
+        return survey
+    on = Item("camera_trigger", None, 0.0, distance_m=float(trigger_distance_m))
+    return [on, *survey, Item("camera_trigger", None, 0.0, distance_m=0.0)]
