@@ -259,7 +259,8 @@ class PlannerConf:
     kind : [choice] rhc (the paper's), boustrophedon or spiral; the group's option.
     sweep_angle_deg : [deg] boustrophedon's lane direction, clockwise from north (0 =
         north-south lanes, 90 = east-west); null = the direction covering most under the budget.
-    side_overlap_pct : [%] how much neighbouring lanes' (or rings') footprints overlap.
+    side_overlap_pct : [%] how much neighbouring lanes' (or rings') footprints overlap
+        (sensor=disk; with sensor=camera, sensor.sidelap_pct sets it).
     min_lane_m : [m] a survey's lane pieces shorter than this are not flown.
     guidance_s : [s] a survey's step: how often its follower updates the turn command.
     energy_margin : [-] fraction of the battery a survey keeps in reserve for tracking

@@ -38,7 +38,8 @@ class SurveySettings:
         chooses it: the direction whose layout covers the most under the budget from this
         entry to this exit (spiral ignores it).
     side_overlap_pct : how much neighbouring lanes' (or rings') footprints overlap, in per
-        cent of the footprint width 2 r: the spacing is 2 r (1 - side_overlap_pct / 100) [%].
+        cent of the footprint width 2 r: the spacing is 2 r (1 - side_overlap_pct / 100) [%];
+        a camera's lanes are spaced by its sidelap instead (``lane_spacing_m``).
     min_lane_m : a lane piece shorter than this across the field is not flown (its
         neighbours' footprints cover most of it) [m] (spiral ignores it).
     guidance_s : how often the follower updates its turn-rate command: the step [s].
