@@ -253,7 +253,7 @@ def test_a_default_entry_is_blamed_on_the_default_rule():
     with pytest.raises(ParameterError) as err:
         compose_scenario([f"no_fly='{zone}'"])
     msg = str(err.value)
-    assert msg.startswith("the default entry (the region's corner nearest the lower-left")
+    assert msg.startswith("the default entry (the region's vertex nearest the south-west corner")
     assert "set mission.entry.x_m and mission.entry.y_m" in msg
 
 

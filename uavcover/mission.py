@@ -14,8 +14,9 @@ from typing import Protocol
 import numpy as np
 
 from .airspace import Airspace, build_region
-from .coverage import CoverageMap, Window, sweep
+from .coverage import CoverageMap, Window
 from .energy import PowerModel, drain
+from .footprint import Footprint
 from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
 from .planners import StepPlanner, make_planner
@@ -79,14 +80,15 @@ def run_mission(
     started = time.perf_counter()
     s = scenario.settings
     region = build_region(scenario)
-    coverage = CoverageMap(region, scenario.sensor.radius_m)
+    footprint = scenario.footprint
+    coverage = CoverageMap(region, footprint)
     executor = executor or KinematicExecutor(scenario.vehicle.speed_m_s)
     planner = planner or make_planner(scenario, coverage, executor.turn_model)
     power = PowerModel.build(scenario.vehicle, scenario.battery, s.power_mode, s.power_law)
     airspace = Airspace.build(scenario)
     e = scenario.entry
     executor.start(e.x_m, e.y_m, e.psi_rad)
-    r = scenario.sensor.radius_m
+    r = footprint.reach_m  # the window round a step holds all its footprint sees
 
     state, energy, t = e, scenario.battery.usable_energy_j, 0.0
     homing, reason = False, "max_steps"
@@ -129,8 +131,9 @@ def run_mission(
         fy = np.concatenate(([state.y_m], flight["y_m"][:n]))
         before = coverage.covered_area_m2
         local = coverage.window_box(fx.min() - r, fy.min() - r, fx.max() + r, fy.max() + r)
-        new = coverage.add(fx, fy)  # the global update is the reference; prefixes fill in
-        prefix = _prefix_new_area(fx, fy, r, local, new)
+        fpsi = np.concatenate(([state.psi_rad], flight["psi_rad"][:n]))
+        new = coverage.add(fx, fy, fpsi)  # the global update is the reference; prefixes fill in
+        prefix = _prefix_new_area(footprint, fx, fy, fpsi, local, new)
         no_fly_m += airspace.inside_m(fx, fy)
         for name, values in flight.items():
             record(name, values[:n] + (t if name == "t_s" else 0.0))
@@ -190,7 +193,12 @@ linearly with the path between them anyway."""
 
 
 def _prefix_new_area(
-    x: np.ndarray, y: np.ndarray, radius_m: float, window: Window, total_m2: float
+    footprint: Footprint,
+    x: np.ndarray,
+    y: np.ndarray,
+    psi: np.ndarray,
+    window: Window,
+    total_m2: float,
 ) -> np.ndarray:
     """New area covered by each prefix of a flown step (for the per-sample trajectory column),
     ``total_m2`` (the whole step's, from the global update) at its end [m^2]."""
@@ -199,7 +207,8 @@ def _prefix_new_area(
     if window.uncovered.is_empty or not len(ends):
         values = np.zeros(len(ends))
     else:
-        swept = np.array([sweep(x[: i + 1], y[: i + 1], radius_m) for i in ends], dtype=object)
+        swept = [footprint.sweep(x[: i + 1], y[: i + 1], psi[: i + 1]) for i in ends]
+        swept = np.array(swept, dtype=object)
         values = window.new_areas(swept)
     known = np.concatenate(([0], ends, [n]))
     return np.interp(np.arange(1, n + 1), known, np.concatenate(([0.0], values, [total_m2])))
