@@ -17,6 +17,8 @@ plot: false
 export_paths: true  # figures/fields.py draws the best path per field: results/fields_paths.json
 tau: 6.0
 exit_reserve: dubins
+export:
+  files: true  # the flyable missions on real fields: each run's plan, waypoints, KML, GeoJSON
 turn_rates:
   bound_rad_s: 0.3142
 
