@@ -15,6 +15,7 @@ from filelock import FileLock
 from uavcover import export as ex
 from uavcover.cli import export_settings, run_mission_from_config, write_outputs
 from uavcover.config import build_scenario
+from uavcover.regions import FIELDS_DIR
 
 FIELD = "de_wheat_pylons"  # a real field with power-line no-fly zones
 PLANNERS = ("rhc", "boustrophedon", "spiral")
@@ -35,6 +36,12 @@ CASES = {  # name: overrides
     ],
 }
 CAMERA_TRIGGER = 206  # MAV_CMD_DO_SET_CAM_TRIGG_DIST
+SHIPPED_FIELDS = sorted(p.stem for p in FIELDS_DIR.glob("*.geojson"))
+EVERY_FIELD = {  # each planner on each shipped field (the slow tests)
+    f"{field}-{p}": [f"region={field}", f"planner={p}", "sim=kinematic"]
+    for field in SHIPPED_FIELDS
+    for p in PLANNERS
+}
 
 
 def export_case(overrides: list[str], out_dir: Path) -> dict:

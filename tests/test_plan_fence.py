@@ -38,18 +38,35 @@ def signed_clearance(fence, points: np.ndarray) -> np.ndarray:
 
 def test_every_waypoint_and_flown_sample_is_inside_the_fence_by_its_margin(runs):
     for name, run in runs.items():
-        margin = run["export"]["fence_margin_m"]
-        inclusion, exclusion = fences_local(run)
-        items, flown = item_points_local(run), flown_local(run)
-        assert len(items) > 5, name
-        # 1 cm for the 7-decimal round trip
-        assert signed_clearance(inclusion, items).min() >= margin - 0.01, name
-        assert signed_clearance(inclusion, flown).min() >= margin - 0.01, name
-        if not exclusion.is_empty:
-            assert not shapely.contains(exclusion, shapely.points(items)).any(), name
-            assert not shapely.contains(exclusion, shapely.points(flown)).any(), name
-        fence = plan(run)["uavcover"]["fence"]
-        assert fence["waypoints_outside_fence"] == 0 and fence["fence_margin_m"] == margin
+        check_fence(name, run)
+
+
+@pytest.mark.slow
+def test_every_planner_on_every_shipped_field_exports_a_plan_its_fence_holds(tmp_path_factory):
+    from export_runs import EVERY_FIELD
+
+    runs = export_all(tmp_path_factory, EVERY_FIELD)
+    assert len(runs) == 39
+    for name, run in runs.items():
+        check_fence(name, run)
+        check_items(name, run)
+
+
+def check_fence(name: str, run: dict) -> None:
+    """Every item and flown sample inside the inclusion fence by its margin, none in an
+    exclusion fence, and the plan's own fence report agrees."""
+    margin = run["export"]["fence_margin_m"]
+    inclusion, exclusion = fences_local(run)
+    items, flown = item_points_local(run), flown_local(run)
+    assert len(items) > 5, name
+    # 1 cm for the 7-decimal round trip
+    assert signed_clearance(inclusion, items).min() >= margin - 0.01, name
+    assert signed_clearance(inclusion, flown).min() >= margin - 0.01, name
+    if not exclusion.is_empty:
+        assert not shapely.contains(exclusion, shapely.points(items)).any(), name
+        assert not shapely.contains(exclusion, shapely.points(flown)).any(), name
+    fence = plan(run)["uavcover"]["fence"]
+    assert fence["waypoints_outside_fence"] == 0 and fence["fence_margin_m"] == margin
 
 
 def test_the_field_has_no_fly_zones_as_exclusion_fences(runs):
@@ -61,19 +78,24 @@ def test_the_field_has_no_fly_zones_as_exclusion_fences(runs):
 
 def test_a_plan_takes_off_surveys_and_lands_or_returns(runs):
     for name, run in runs.items():
-        commands = [i["command"] for i in plan(run)["mission"]["items"]]
-        camera = name.endswith("-camera")  # the survey between trigger on and off (206)
-        assert commands[0] == 22 and commands[1 + camera] == 16, name  # takeoff, the survey
-        if name.endswith("-rtl"):
-            assert commands[-1] == 20 and 21 not in commands, name
-        else:
-            assert commands[-3 - camera :] == [206] * camera + [189, 31, 21], name
-        assert commands.count(206) == 2 * camera, name
-        survey = [i for i in plan(run)["mission"]["items"] if i["command"] in (22, 16)]
-        assert all(i["params"][6] == run["export"]["altitude_m"] for i in survey), name
-        land = plan(run)["mission"]["items"][-1]
-        if land["command"] == 21:
-            assert land["params"][6] == 0
+        check_items(name, run)
+
+
+def check_items(name: str, run: dict) -> None:
+    """Takeoff, the survey at the mission altitude, then the landing or RTL."""
+    commands = [i["command"] for i in plan(run)["mission"]["items"]]
+    camera = name.endswith("-camera")  # the survey between trigger on and off (206)
+    assert commands[0] == 22 and commands[1 + camera] == 16, name  # takeoff, the survey
+    if name.endswith("-rtl"):
+        assert commands[-1] == 20 and 21 not in commands, name
+    else:
+        assert commands[-3 - camera :] == [206] * camera + [189, 31, 21], name
+    assert commands.count(206) == 2 * camera, name
+    survey = [i for i in plan(run)["mission"]["items"] if i["command"] in (22, 16)]
+    assert all(i["params"][6] == run["export"]["altitude_m"] for i in survey), name
+    land = plan(run)["mission"]["items"][-1]
+    if land["command"] == 21:
+        assert land["params"][6] == 0
 
 
 def test_a_mission_that_ends_short_of_its_exit_says_so(runs):

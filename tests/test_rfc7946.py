@@ -50,25 +50,38 @@ DECIMALS = re.compile(r"-?\d+\.(\d+)")
 
 
 def test_exported_geojson_is_wound_valid_rounded_and_labelled(exports):
+    planners = {check_geojson(name, run) for name, run in exports.items()}
+    assert planners == {"rhc", "boustrophedon", "spiral"}
+
+
+@pytest.mark.slow
+def test_every_planner_on_every_shipped_field_exports_rfc7946(tmp_path_factory):
+    from export_runs import EVERY_FIELD, export_all
+
+    runs = export_all(tmp_path_factory, EVERY_FIELD)
+    planners = {check_geojson(name, run) for name, run in runs.items()}
+    assert len(runs) == 39 and planners == {"rhc", "boustrophedon", "spiral"}
+
+
+def check_geojson(name: str, run: dict) -> str:
+    """The run's mission.geojson is wound, valid, rounded to 7 decimals and labelled; its
+    planner."""
     from uavcover.export.geojson import MISSION_KEYS
 
-    planners = set()
-    for name, run in exports.items():
-        text = (run["dir"] / "mission.geojson").read_text()
-        doc = json.loads(text)
-        assert winding_errors(doc) == [], name
-        for feature in doc["features"]:
-            geom = shape(feature["geometry"])
-            assert geom.is_valid, (name, feature["properties"]["role"], explain_validity(geom))
-            assert not geom.is_empty
-            props = feature["properties"]
-            assert set(MISSION_KEYS) <= set(props), name
-            assert props["altitude_m"] == 121.92 and props["speed_m_s"] > 0, name
-        coords = text.split('"coordinates":')[1:]
-        digits = [len(m) for c in coords for m in DECIMALS.findall(c.split("}")[0])]
-        assert digits and max(digits) <= 7, name  # 1e-7 deg: about 1 cm
-        planners.add(doc["features"][0]["properties"]["planner"])
-    assert planners == {"rhc", "boustrophedon", "spiral"}
+    text = (run["dir"] / "mission.geojson").read_text()
+    doc = json.loads(text)
+    assert winding_errors(doc) == [], name
+    for feature in doc["features"]:
+        geom = shape(feature["geometry"])
+        assert geom.is_valid, (name, feature["properties"]["role"], explain_validity(geom))
+        assert not geom.is_empty
+        props = feature["properties"]
+        assert set(MISSION_KEYS) <= set(props), name
+        assert props["altitude_m"] == 121.92 and props["speed_m_s"] > 0, name
+    coords = text.split('"coordinates":')[1:]
+    digits = [len(m) for c in coords for m in DECIMALS.findall(c.split("}")[0])]
+    assert digits and max(digits) <= 7, name  # 1e-7 deg: about 1 cm
+    return doc["features"][0]["properties"]["planner"]
 
 
 def test_the_default_missions_geojson_is_a_third_of_its_old_size(exports):
