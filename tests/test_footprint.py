@@ -89,8 +89,8 @@ def test_survey_lanes_are_spaced_by_the_sidelap_and_the_disc_by_the_side_overlap
     settings = SurveySettings(side_overlap_pct=2.0)
     assert settings.lane_spacing_m(Disk(50.0)) == settings.spacing_m(50.0) == 98.0
     cam = compose_scenario(["sensor=camera", "sensor.sidelap_pct=60", "sim.altitude_m=100"])
-    assert isinstance(cam.footprint, Rectangle)
-    assert settings.lane_spacing_m(cam.footprint) == pytest.approx(150.0 * 0.4)
+    assert isinstance(footprint_of(cam.sensor), Rectangle)
+    assert settings.lane_spacing_m(footprint_of(cam.sensor)) == pytest.approx(150.0 * 0.4)
 
 
 def test_a_camera_coverage_map_covers_the_rectangle_sweep():

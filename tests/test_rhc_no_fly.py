@@ -11,7 +11,7 @@ from conftest import compose_config
 from uavcover.airspace import Airspace
 from uavcover.cli import run_mission_from_config
 from uavcover.config import build_scenario
-from uavcover.planners.rhc import WayHome, way_home
+from uavcover.planners.homeward import WayHome, way_home
 
 SQUARE = "region='POLYGON((0 0, 800 0, 800 800, 0 800, 0 0))'"
 KINEMATIC = ["sim=kinematic", "turn_rates.bound_rad_s=0.3142"]

@@ -125,7 +125,9 @@ class Airspace:
         segs = shapely.linestrings(np.stack([a, np.where(same[:, None], b + 1e-6, b)], axis=1))
         return ~shapely.intersects(self.keep_out, segs)
 
-    def _graph(self, nodes: np.ndarray) -> np.ndarray:
+    def visibility_graph(self, nodes: np.ndarray) -> np.ndarray:
+        """The (n, n) matrix of straight lengths between the ``nodes`` that see each other
+        keeping the margin, 0 where they do not (scipy.sparse.csgraph's dense form) [m]."""
         n = len(nodes)
         a, b = np.repeat(nodes, n, axis=0), np.tile(nodes, (n, 1))
         length = np.hypot(*(a - b).T)
@@ -139,7 +141,7 @@ class Airspace:
         if self.keep_out is None or self._visible(a[None], b[None])[0]:
             return np.vstack([a, b])
         nodes = np.vstack([a, b, self._nodes])
-        dist, pred = dijkstra(self._graph(nodes), indices=0, return_predecessors=True)
+        dist, pred = dijkstra(self.visibility_graph(nodes), indices=0, return_predecessors=True)
         if not np.isfinite(dist[1]):
             return None
         order, k = [1], 1
@@ -159,7 +161,7 @@ class Airspace:
         key = (float(g[0]), float(g[1]))
         if key not in self._to_goal:  # node -> goal distances, once per goal
             nodes = np.vstack([g, self._nodes])
-            self._to_goal[key] = dijkstra(self._graph(nodes), indices=0)[1:]
+            self._to_goal[key] = dijkstra(self.visibility_graph(nodes), indices=0)[1:]
         to_goal = self._to_goal[key]
         n, m = len(points), len(self._nodes)
         out = np.where(self._visible(points, np.broadcast_to(g, points.shape)), direct, np.inf)
@@ -196,7 +198,7 @@ class Airspace:
         if seen.all() or len(self._nodes) == 0:
             return np.where(seen, direct, np.inf)
         if self._apsp is None:  # node -> node route lengths, once
-            self._apsp = dijkstra(self._graph(self._nodes))
+            self._apsp = dijkstra(self.visibility_graph(self._nodes))
         k = len(self._nodes)
 
         def to_nodes(p: np.ndarray) -> np.ndarray:

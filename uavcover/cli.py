@@ -29,14 +29,18 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from .config import ExportConf, SimConf, build_scenario, register_configs, sim_settings
+from .config import (
+    CONF_DIR,
+    ExportConf,
+    SimConf,
+    build_scenario,
+    register_configs,
+    sim_settings,
+)
 from .params import ParameterError
 from .result import NORMAL_ENDS, MissionResult
 
 log = logging.getLogger("uavcover")
-CONF_DIR = str(
-    Path(__file__).resolve().parent.parent / "conf"
-)  # the repo's conf/ (editable install)
 EXIT_BAD_INPUT = 2
 EXIT_ABNORMAL_END = 3
 """A mission that ended other than at the exit or with its budget spent (``max_steps``, or

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import Optional
 
 import numpy as np
@@ -35,6 +36,8 @@ from .planners.survey import SurveySettings
 from .regions import Area, check_entry_exit, load_area, region_label
 from .scenarios import draw_entry
 
+CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+"""The repository's conf/ (the package is installed editable): Hydra's config folder."""
 _P = PlannerSettings
 _R = RhcSettings
 _S = SurveySettings

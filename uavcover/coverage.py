@@ -1,10 +1,9 @@
-"""Exact swept coverage on shapely: the path buffered by the camera radius.
+"""What of the region is covered, exactly, as the path grows: ``CoverageMap`` (Omega(k) of
+eq. (8), kept in tiles) and ``Window`` (the uncovered area one step can reach), with the
+region's validation (``parse_region``, ``check_region``).
 
-See docs/reproduction.md, reading 10.
-
-The footprint seen along a path is the Minkowski sum of the path and the camera disc, i.e.
-the path buffered by r. It replaces the paper's union of sampled circles (polybool) and the
-grid of ref. [9], both of which approximate it. Only the part inside the region counts.
+What a path sees is its footprint's sweep (:mod:`.footprint`: the path buffered by r for
+the paper's disc, docs/reproduction.md, reading 10); only the part inside the region counts.
 """
 
 from __future__ import annotations
@@ -15,10 +14,8 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
+from .footprint import QUAD_SEGS, Footprint, as_footprint, sweep  # noqa: F401 (re-exported)
 from .params import ParameterError
-
-QUAD_SEGS = 16
-"""Segments per quarter circle of the buffer: the disc's area is 0.16 % short of pi r^2."""
 
 
 def parse_region(text: str, field: str = "region") -> shapely.Polygon | shapely.MultiPolygon:
@@ -52,31 +49,6 @@ def _short(text: str, n: int = 40) -> str:
     return repr(text if len(text) <= n else text[: n - 3] + "...")
 
 
-def sweep(x_m: np.ndarray, y_m: np.ndarray, radius_m: float) -> shapely.Polygon:
-    """Area seen by a disc of ``radius_m`` moving along the polyline (x, y): its buffer [m^2]."""
-    coords = np.column_stack([x_m, y_m])
-    if len(coords) == 1:
-        return shapely.Point(coords[0]).buffer(radius_m, quad_segs=QUAD_SEGS)
-    if len(coords) > SWEEP_CHUNK:  # long paths: buffer pieces and union them (linear time)
-        starts = range(0, len(coords) - 1, SWEEP_CHUNK)
-        pieces = [shapely.LineString(coords[i : i + SWEEP_CHUNK + 1]) for i in starts]
-        return shapely.union_all(shapely.buffer(pieces, radius_m, quad_segs=QUAD_SEGS))
-    return shapely.LineString(coords).buffer(radius_m, quad_segs=QUAD_SEGS)
-
-
-def _sweep(footprint, x_m, y_m, psi_rad) -> shapely.Polygon:
-    """The sweep of a disc of radius ``footprint`` [m], or of a footprint object."""
-    if hasattr(footprint, "sweep"):
-        return footprint.sweep(x_m, y_m, psi_rad)
-    return sweep(x_m, y_m, footprint)
-
-
-SWEEP_CHUNK = 128
-"""A path of more samples than this is buffered in pieces of this many segments and their union
-taken: the same area (to rounding), but GEOS's buffer of one long line that winds over itself
-(a long tau at a tight turn) grows much faster than linearly."""
-
-
 TILE_M = 200.0
 """Side of the square tiles the uncovered region is kept in [m]: a sweep only touches the
 tiles it overlaps, so an update costs what is local, not what the whole region holds."""
@@ -88,12 +60,14 @@ class Window:
 
     uncovered: BaseGeometry
 
-    def new_area(self, x_m: np.ndarray, y_m: np.ndarray, radius_m, psi_rad=None) -> float:
-        """Area a path would newly cover, |sweep(path) n Omega(k-1)| [m^2]; ``radius_m`` is
-        the disc's radius [m] or a ``footprint`` (which sweeps the headings ``psi_rad``)."""
+    def new_area(
+        self, x_m: np.ndarray, y_m: np.ndarray, footprint: Footprint | float, psi_rad=None
+    ) -> float:
+        """Area a path would newly cover, |sweep(path) n Omega(k-1)| [m^2], seen by
+        ``footprint`` (a disc's radius [m] stands for its ``Disk``) along the poses."""
         if self.uncovered.is_empty:
             return 0.0
-        seen = _sweep(radius_m, x_m, y_m, psi_rad)
+        seen = as_footprint(footprint).sweep(x_m, y_m, psi_rad)
         return float(shapely.intersection(seen, self.uncovered).area)
 
     def new_areas(self, swept: np.ndarray) -> np.ndarray:
@@ -110,11 +84,12 @@ class CoverageMap:
     is exactly the uncovered area, and its centroid is the area-weighted mean of theirs.
     """
 
-    def __init__(self, region: BaseGeometry, radius_m, tile_m: float = TILE_M) -> None:
+    def __init__(
+        self, region: BaseGeometry, footprint: Footprint | float, tile_m: float = TILE_M
+    ) -> None:
         self.region = region
-        # the disc's radius [m], or a footprint (``footprint.Disk`` or ``.Rectangle``)
-        self.footprint = radius_m if hasattr(radius_m, "sweep") else None
-        self.radius_m = float(radius_m) if self.footprint is None else self.footprint.half_width_m
+        self.footprint = as_footprint(footprint)  # a disc's radius [m] stands for its Disk
+        self.radius_m = self.footprint.half_width_m
         self.region_area_m2 = float(region.area)
         shapely.prepare(self.region)
         minx, miny, maxx, maxy = region.bounds
@@ -179,7 +154,7 @@ class CoverageMap:
     def add(self, x_m: np.ndarray, y_m: np.ndarray, psi_rad=None) -> float:
         """Cover the sweep of a flown path (headings ``psi_rad`` [rad] for a footprint that
         turns with them); returns the area newly covered [m^2]."""
-        seen = _sweep(self.footprint or self.radius_m, x_m, y_m, psi_rad)
+        seen = self.footprint.sweep(x_m, y_m, psi_rad)
         idx = self._tree.query(seen)
         idx = idx[self._areas[idx] > 0]
         if not len(idx):

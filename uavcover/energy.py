@@ -21,10 +21,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .params import Battery, Vehicle
+if TYPE_CHECKING:  # annotations only: params builds its power model from here
+    from .params import Battery, Vehicle
 
 SIMPLIFIED_INDUCED_RATIO = 3.0
 """k of eq. (14), second line: induced = 3 x parasitic drag at n = 1."""
@@ -108,10 +110,10 @@ class PowerModel:
     """
 
     level_power_w: float
+    motor_efficiency: float
     induced_ratio: float = SIMPLIFIED_INDUCED_RATIO
     constant: bool = False
     drag: AirframeDrag | None = None
-    motor_efficiency: float = Battery.motor_efficiency
 
     @classmethod
     def build(cls, vehicle: Vehicle, battery: Battery, mode: str, law: str) -> PowerModel:
@@ -120,9 +122,9 @@ class PowerModel:
         if law == "airframe":
             drag = AirframeDrag.of(vehicle)
             level = float(drag.shaft_power_w(1.0))
-            return cls(level, 0.0, constant, drag, battery.motor_efficiency)
+            return cls(level, battery.motor_efficiency, 0.0, constant, drag)
         k = SIMPLIFIED_INDUCED_RATIO if law == "simplified" else polar_induced_ratio(vehicle)
-        return cls(vehicle.level_power_w, k, constant, None, battery.motor_efficiency)
+        return cls(vehicle.level_power_w, battery.motor_efficiency, k, constant, None)
 
     def power_w(self, n: float | np.ndarray) -> float | np.ndarray:
         """Power drawn at load factor n [W]; n = 1 is eq. (13). The planner predicts with it."""

@@ -1,8 +1,10 @@
 """The sensor's footprint and what it sweeps along a path: a disc (the paper's) or a camera's
 heading-aligned rectangle.
 
-``Disk.sweep`` is ``coverage.sweep``, the path buffered by r (the paper's footprint, Table
-1). ``Rectangle.sweep`` is exact for a rectangle that moves and turns with the heading psi
+``Disk.sweep`` is ``sweep``, the path buffered by r: the Minkowski sum of the path and the
+paper's disc (Table 1; docs/reproduction.md, reading 10), which replaces the paper's union of
+sampled circles and ref. [9]'s grid. ``Rectangle.sweep`` is exact for a rectangle that moves
+and turns with the heading psi
 between samples: the union over consecutive samples of the convex hull of the footprints
 at both ends. Between two samples the vehicle flies a chord and turns by at most w dt
 (0.03 rad at the bound and dt = 0.1 s), so the hull of the two rectangles is the swept
@@ -21,12 +23,33 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from .coverage import sweep as disk_sweep
 from .params import Camera, Sensor
 
-SWEEP_CHUNK = 512
+HULL_CHUNK = 512
 """Hulls of a long path are unioned in pieces of this many, then the pieces' union taken:
 GEOS's cascaded union stays near linear that way."""
+
+
+QUAD_SEGS = 16
+"""Segments per quarter circle of the buffer: the disc's area is 0.16 % short of pi r^2."""
+
+
+def sweep(x_m: np.ndarray, y_m: np.ndarray, radius_m: float) -> shapely.Polygon:
+    """Area seen by a disc of ``radius_m`` moving along the polyline (x, y): its buffer [m^2]."""
+    coords = np.column_stack([x_m, y_m])
+    if len(coords) == 1:
+        return shapely.Point(coords[0]).buffer(radius_m, quad_segs=QUAD_SEGS)
+    if len(coords) > SWEEP_CHUNK:  # long paths: buffer pieces and union them (linear time)
+        starts = range(0, len(coords) - 1, SWEEP_CHUNK)
+        pieces = [shapely.LineString(coords[i : i + SWEEP_CHUNK + 1]) for i in starts]
+        return shapely.union_all(shapely.buffer(pieces, radius_m, quad_segs=QUAD_SEGS))
+    return shapely.LineString(coords).buffer(radius_m, quad_segs=QUAD_SEGS)
+
+
+SWEEP_CHUNK = 128
+"""A path of more samples than this is buffered in pieces of this many segments and their union
+taken: the same area (to rounding), but GEOS's buffer of one long line that winds over itself
+(a long tau at a tight turn) grows much faster than linearly."""
 
 
 @dataclass(frozen=True)
@@ -56,7 +79,7 @@ class Disk:
 
     def sweep(self, x_m: np.ndarray, y_m: np.ndarray, psi_rad=None) -> shapely.Polygon:
         """The area seen along the polyline (x, y) [m]: its buffer by r (heading unused)."""
-        return disk_sweep(x_m, y_m, self.radius_m)
+        return sweep(x_m, y_m, self.radius_m)
 
 
 @dataclass(frozen=True)
@@ -115,16 +138,23 @@ class Rectangle:
         hulls = self.pieces(x_m, y_m, psi_rad)
         if len(hulls) == 1:
             return hulls[0]
-        if len(hulls) > SWEEP_CHUNK:
+        if len(hulls) > HULL_CHUNK:
             parts = [
-                shapely.union_all(hulls[i : i + SWEEP_CHUNK])
-                for i in range(0, len(hulls), SWEEP_CHUNK)
+                shapely.union_all(hulls[i : i + HULL_CHUNK])
+                for i in range(0, len(hulls), HULL_CHUNK)
             ]
             return shapely.union_all(parts)
         return shapely.union_all(hulls)
 
 
 Footprint = Disk | Rectangle
+
+
+def as_footprint(value: Footprint | float) -> Footprint:
+    """A footprint as given, or the ``Disk`` of a radius [m]."""
+    if isinstance(value, (Disk, Rectangle)):
+        return value
+    return Disk(float(value))
 
 
 def footprint_of(sensor: Sensor | Camera) -> Footprint:
@@ -135,4 +165,4 @@ def footprint_of(sensor: Sensor | Camera) -> Footprint:
     return Disk(sensor.radius_m)
 
 
-__all__ = ["Disk", "Footprint", "Rectangle", "footprint_of"]
+__all__ = ["Disk", "Footprint", "Rectangle", "as_footprint", "footprint_of", "sweep"]

@@ -156,8 +156,7 @@ def _default_config() -> DictConfig:
     """conf/ composed with no overrides, as ``uavcover --cfg job`` shows it."""
     from hydra import compose, initialize_config_dir
 
-    from .cli import CONF_DIR
-    from .config import register_configs
+    from .config import CONF_DIR, register_configs
 
     register_configs()
     with initialize_config_dir(config_dir=CONF_DIR, version_base=None):

@@ -16,7 +16,7 @@ import numpy as np
 from .airspace import Airspace, build_region
 from .coverage import CoverageMap, Window
 from .energy import PowerModel, drain
-from .footprint import Footprint
+from .footprint import Footprint, footprint_of
 from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
 from .planners import StepPlanner, make_planner
@@ -80,7 +80,7 @@ def run_mission(
     started = time.perf_counter()
     s = scenario.settings
     region = build_region(scenario)
-    footprint = scenario.footprint
+    footprint = footprint_of(scenario.sensor)
     coverage = CoverageMap(region, footprint)
     executor = executor or KinematicExecutor(scenario.vehicle.speed_m_s)
     planner = planner or make_planner(scenario, coverage, executor.turn_model)

@@ -509,13 +509,6 @@ class Scenario:
         return self.settings.step.step_s
 
     @property
-    def footprint(self):
-        """What the sensor sees as the vehicle flies (``footprint.Disk`` or ``.Rectangle``)."""
-        from .footprint import footprint_of
-
-        return footprint_of(self.sensor)
-
-    @property
     def level_power_w(self) -> float:
         """Straight-and-level power drawn from the battery under the chosen power law [W]."""
         from .energy import PowerModel

@@ -11,6 +11,7 @@ from shapely.geometry.base import BaseGeometry
 
 from . import tracking
 from .airspace import Airspace
+from .footprint import footprint_of
 from .params import Camera, Scenario
 
 
@@ -80,7 +81,8 @@ class MissionResult:
         """The trajectory, one row per integration step (the start state is row 0)."""
         e = self.scenario.entry
         seen = float(
-            self.scenario.footprint.sweep(np.array([e.x_m]), np.array([e.y_m]), e.psi_rad)
+            footprint_of(self.scenario.sensor)
+            .sweep(np.array([e.x_m]), np.array([e.y_m]), e.psi_rad)
             .intersection(self.region)
             .area
         )

@@ -118,7 +118,7 @@ class RefPath:
         return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(self.x), np.diff(self.y)))))
 
 
-def _polyline_omega(x, y, psi, speed):
+def polyline_omega(x, y, psi, speed):
     """Turn rate along a sampled path from its heading changes [rad/s]."""
     ds = np.hypot(np.diff(x), np.diff(y))
     dpsi = np.angle(np.exp(1j * np.diff(psi)))
@@ -126,7 +126,8 @@ def _polyline_omega(x, y, psi, speed):
     return np.concatenate((w, [0.0]))
 
 
-def _headings(x, y):
+def headings(x, y):
+    """Heading of a sampled path at each sample, unwrapped (the last repeats) [rad]."""
     dx, dy = np.diff(x), np.diff(y)
     h = np.arctan2(dy, dx)
     return np.unwrap(np.concatenate((h, h[-1:])))
@@ -285,8 +286,8 @@ class PatternBuilder:
                 remaining = [leg for leg in remaining if leg[2] != first]
                 continue
             idx, conn, (lx, ly, _) = choice
-            lp = _headings(lx, ly)
-            lw = _polyline_omega(lx, ly, lp, self.speed)
+            lp = headings(lx, ly)
+            lw = polyline_omega(lx, ly, lp, self.speed)
             c_cost = self.budget.cost(conn[0], conn[1], conn[3])
             full = self._fits(spent + c_cost, lx, ly, lp, lw, len(lx))
             if full is None:  # too far to start and still get home: try the others
