@@ -231,6 +231,7 @@ def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, m
     assert reproduce.up_to_date("fig10_11", results) == 0
 
 
+@pytest.mark.slow
 def test_two_sweeps_at_once_on_one_results_folder_give_a_single_sweeps_table(tmp_path):
     """Before: both used the same multirun folder and .rows.jsonl; CSVs were corrupted and
     0-byte trajectories were cached for good. Here both share results_dir and sweep dir."""
