@@ -27,6 +27,12 @@ def emit(name: str, value: float, unit: str, **extra) -> None:
     )
 
 
+SCENARIOS = 4
+"""Scenarios per job in the 2-over-1 sweeps: 108 and 72 runs, a sweep long enough that the
+two launches' fixed start-up (~4 s: Hydra, the imports, numba's cache, the workers) does not
+hide what the launcher does per run; a figure's own sweep is 540-1,080 runs."""
+
+
 def timed(cmd: list[str]) -> float:
     t0 = time.perf_counter()
     subprocess.run(cmd, cwd=REPO, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -64,51 +70,73 @@ def parallel_ceiling() -> float:
     return serial / parallel
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--no-reproduce",
+        action="store_true",
+        help="skip the two whole `make reproduce` runs (~15 min): the per-core and 2-over-1 "
+        "figures only",
+    )
+    args = parser.parse_args(argv)
     cpus = os.cpu_count()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        cmd = [
-            PY,
-            "experiments/reproduce.py",
-            "--results",
-            str(tmp / "results"),
-            "--figures",
-            str(tmp / "figures"),
-            "--report",
-            str(tmp / "results.md"),
-        ]
-        emit("reproduce_empty_cache_wall", timed(cmd), "s", target="<= 300 s", cpus=cpus)
-        emit("reproduce_cached_wall", timed(cmd), "s", target="<= 15 s", cpus=cpus)
-        one = time.perf_counter()
-        _missions(6.0)
-        per_core = 3.0 / (time.perf_counter() - one)
-        emit("sixdof_missions_per_s_per_core", per_core, "1/s", tau_s=6.0, cpus=cpus)
-        emit("bare_processes_speedup_2_over_1", parallel_ceiling(), "x", cpus=cpus)
-        for experiment, runs in (("fig12", 27), ("fig14_15", 18)):
-            walls = {}
-            for jobs in (1, 2):
-                out = tmp / f"{experiment}_jobs{jobs}"
-                walls[jobs] = timed(
-                    [
-                        UAVCOVER,
-                        "-m",
-                        f"experiment={experiment}",
-                        "scenario.count=1",  # the paper's scenario: 27 or 18 runs
-                        f"hydra.launcher.n_jobs={jobs}",
-                        f"results_dir={out}",
-                        f"hydra.sweep.dir={out / 'multirun'}",
-                    ]
-                )
-            emit(f"sweep_{experiment}_wall_1_job", walls[1], "s", runs=runs)
-            emit(f"sweep_{experiment}_wall_2_jobs", walls[2], "s", runs=runs)
-            emit(
-                f"sweep_{experiment}_speedup_2_over_1_jobs",
-                walls[1] / walls[2],
-                "x",
-                target=">= 1.8",
-                cpus=cpus,
+        if not args.no_reproduce:
+            reproduce_walls(tmp, cpus)
+        speedups(tmp, cpus)
+
+
+def reproduce_walls(tmp: Path, cpus: int | None) -> None:
+    """``make reproduce`` into an empty folder, then again with everything cached."""
+    cmd = [
+        PY,
+        "experiments/reproduce.py",
+        "--results",
+        str(tmp / "results"),
+        "--figures",
+        str(tmp / "figures"),
+        "--report",
+        str(tmp / "results.md"),
+    ]
+    emit("reproduce_empty_cache_wall", timed(cmd), "s", target="<= 300 s", cpus=cpus)
+    emit("reproduce_cached_wall", timed(cmd), "s", target="<= 15 s", cpus=cpus)
+
+
+def speedups(tmp: Path, cpus: int | None) -> None:
+    """6-DOF missions per second per core, 2 bare processes over 1, and sweeps on 2 jobs
+    over 1 job (fig12 and fig14_15 at ``SCENARIOS`` scenarios per job)."""
+    one = time.perf_counter()
+    _missions(6.0)
+    per_core = 3.0 / (time.perf_counter() - one)
+    emit("sixdof_missions_per_s_per_core", per_core, "1/s", tau_s=6.0, cpus=cpus)
+    emit("bare_processes_speedup_2_over_1", parallel_ceiling(), "x", cpus=cpus)
+    for experiment, runs in (("fig12", 27 * SCENARIOS), ("fig14_15", 18 * SCENARIOS)):
+        walls = {}
+        for jobs in (1, 2):
+            out = tmp / f"{experiment}_jobs{jobs}"
+            walls[jobs] = timed(
+                [
+                    UAVCOVER,
+                    "-m",
+                    f"experiment={experiment}",
+                    f"scenario.count={SCENARIOS}",
+                    f"hydra.launcher.n_jobs={jobs}",
+                    f"results_dir={out}",
+                    f"hydra.sweep.dir={out / 'multirun'}",
+                ]
             )
+        emit(f"sweep_{experiment}_wall_1_job", walls[1], "s", runs=runs)
+        emit(f"sweep_{experiment}_wall_2_jobs", walls[2], "s", runs=runs)
+        emit(
+            f"sweep_{experiment}_speedup_2_over_1_jobs",
+            walls[1] / walls[2],
+            "x",
+            target=">= 1.8",
+            cpus=cpus,
+        )
 
 
 if __name__ == "__main__":
