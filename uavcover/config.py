@@ -268,6 +268,8 @@ class PlannerConf:
     guidance_s : [s] a survey's step: how often its follower updates the turn command.
     energy_margin : [-] fraction of the battery a survey keeps in reserve for tracking
         (0.02 = 2 %).
+    remnants : [-] after the pattern, a survey spends what its budget holds beyond the way
+        home flying over the largest uncovered remnants (true) or goes home (false).
     """
 
     kind: str = MISSING
@@ -276,6 +278,7 @@ class PlannerConf:
     min_lane_m: float = _S.min_lane_m
     guidance_s: float = _S.guidance_s
     energy_margin: float = _S.energy_margin
+    remnants: bool = _S.remnants
 
 
 @dataclass

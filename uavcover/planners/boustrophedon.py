@@ -110,9 +110,11 @@ class BoustrophedonPlanner(SurveyPlanner):
             path, layout = self._fitted(tried[deg][1], builder, entry, estimate)
             seen = _path_coverage(path, r, region)
             if best is None or seen > best[0] + 1e-6:
-                best = (seen, deg, path)
-        _, deg, path = best
+                best = (seen, deg, path, layout)
+        _, deg, path, layout = best
         self.sweep_angle_rad = math.radians(deg)
+        if builder.remnants:  # the layout fitted without them; then they spend what is left
+            path = self._sample(layout, builder, entry, remnants=True)
         return path, []
 
     def _fitted(self, layout: Layout, builder: PatternBuilder, entry, estimate):
@@ -144,9 +146,12 @@ class BoustrophedonPlanner(SurveyPlanner):
             return self._sample(layout, builder, entry), layout
         return best[1], best[2]
 
-    def _sample(self, layout: Layout, builder: PatternBuilder, entry) -> RefPath:
+    def _sample(
+        self, layout: Layout, builder: PatternBuilder, entry, remnants: bool = False
+    ) -> RefPath:
         """The layout's legs joined by connections that keep the no-fly margin; a leg no
-        such connection reaches is left out."""
+        such connection reaches is left out; then the remnant visits with ``remnants``
+        (the layout is fitted to the budget without them)."""
         parts: list[tuple] = []
         pose = entry
         n = 0
@@ -157,7 +162,7 @@ class BoustrophedonPlanner(SurveyPlanner):
             parts += [conn, _straight(leg, builder.speed)]
             pose = leg.end
             n += 1
-        return builder.finish(parts, pose, n)
+        return builder.finish(parts, pose, n, remnants=remnants)
 
 
 def _path_coverage(path: RefPath, radius_m: float, region: BaseGeometry) -> float:

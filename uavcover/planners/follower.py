@@ -121,7 +121,9 @@ class SurveyPlanner:
         self.speed = scenario.vehicle.speed_m_s
         self.bound = scenario.omega_bound_rad_s
         airspace = Airspace.build(scenario)
-        builder = PatternBuilder(scenario, coverage.region, airspace, own.energy_margin)
+        builder = PatternBuilder(
+            scenario, coverage.region, airspace, own.energy_margin, own.remnants
+        )
         turn_room = builder.radius_m if self.TURN_ROOM else 0.0
         area = allowed_area(coverage.region, airspace, turn_room, self.FILL_FRACTION)
         if area.is_empty:
@@ -133,6 +135,7 @@ class SurveyPlanner:
         self.builder = builder
         self.path, self.unused = self.plan(area, builder)
         self._flown: list[np.ndarray] = []  # reference paths already left behind
+        self._remnants_checked = False  # the end-of-pattern remnant visits were priced
         self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0
@@ -153,11 +156,13 @@ class SurveyPlanner:
 
     def _extend(self, state: Pose, energy_j: float, time_s: float) -> bool:
         """Near the end of the last leg, with budget to spare (the follower flies a little
-        shorter than planned), plan more of the unflown legs from here; True if it added any."""
-        if not self.unused:
-            return False
+        shorter than planned), plan more of the unflown legs from here, or once every leg
+        is flown the remnant visits the budget left pays for (``planner.remnants``); True
+        if it added any."""
         b = self.builder.budget
         spent = (self.scenario.battery.usable_energy_j - energy_j) if b.energy else time_s
+        if not self.unused:
+            return self._visit_remnants(state, spent)
         legs = []
         ahead = int(self.lookahead_m / SAMPLE_M)
         for lx, ly, key in self.unused:  # a leg the vehicle is on resumes just ahead of it
@@ -167,15 +172,33 @@ class SurveyPlanner:
                 lx, ly = lx[i + ahead :], ly[i + ahead :]
             if len(lx) >= 2:
                 legs.append((lx, ly, key))
-        path, unused = self.builder.assemble(legs, (state.x_m, state.y_m, state.psi_rad), spent)
+        pose = (state.x_m, state.y_m, state.psi_rad)
+        path, unused = self.builder.assemble(legs, pose, spent, self.coverage.uncovered)
         if path.legs == 0:
             self.unused = []
             return False
+        self._adopt(path, unused)
+        return True
+
+    def _visit_remnants(self, state: Pose, spent: float) -> bool:
+        """Once, when the pattern is flown: the remnant visits what is left of the budget
+        pays for from here (``PatternBuilder.visit_remnants``), then home."""
+        if not self.builder.remnants or self._remnants_checked:
+            return False
+        self._remnants_checked = True
+        pose = (state.x_m, state.y_m, state.psi_rad)
+        parts, end = self.builder.visit_remnants([], pose, spent, self.coverage.uncovered)
+        if not parts:
+            return False
+        self._adopt(self.builder.finish(parts, end, 0, remnants=False), [])
+        return True
+
+    def _adopt(self, path, unused: list) -> None:
+        """Fly ``path`` from here on, keeping what was flown of the current one."""
         self._flown.append(
             np.column_stack([self.path.x[: self._i + 1], self.path.y[: self._i + 1]])
         )
         self.path, self.unused, self._s, self._i = path, unused, path.s, 0
-        return True
 
     def decide(self, state: Pose, energy_j: float, time_s: float) -> Decision:
         """The tracking command along the reference path (``steer``)."""

@@ -24,6 +24,7 @@ from shapely.geometry.base import BaseGeometry
 from .. import dubins
 from ..airspace import Airspace
 from ..energy import PowerModel
+from ..footprint import footprint_of
 from ..kinematics import load_factor
 from ..params import ParameterError, Scenario, finite, optional_finite
 
@@ -44,6 +45,8 @@ class SurveySettings:
         neighbours' footprints cover most of it) [m] (spiral ignores it).
     guidance_s : how often the follower updates its turn-rate command: the step [s].
     energy_margin : fraction of the battery a pattern keeps in reserve for tracking [-].
+    remnants : after the pattern, spend what the budget still holds beyond the way home on
+        flying over the uncovered remnants it left (``PatternBuilder.visit_remnants``) [-].
     """
 
     STEP_KEY: ClassVar[str] = "planner.guidance_s"
@@ -53,6 +56,7 @@ class SurveySettings:
     min_lane_m: float = 50.0
     guidance_s: float = 0.5
     energy_margin: float = 0.02
+    remnants: bool = True
 
     def __post_init__(self) -> None:
         if not self.guidance_s > 0:
@@ -95,8 +99,17 @@ class SurveySettings:
             min_lane_m=finite(node["min_lane_m"], "planner.min_lane_m"),
             guidance_s=finite(node["guidance_s"], "planner.guidance_s"),
             energy_margin=finite(node["energy_margin"], "planner.energy_margin"),
+            remnants=bool(node["remnants"]),
         )
 
+
+REMNANT_MIN_FRACTION = 0.002
+"""An uncovered piece smaller than this fraction of the region is not worth a visit (0.2 %:
+2,000 m^2 of a 1 km^2 field, a quarter of the disc's footprint) [-]."""
+REMNANT_VISITS = 8
+"""At most this many remnant visits after a pattern."""
+REMNANT_CANDIDATES = 4
+"""The largest this many uncovered pieces are priced for each visit."""
 
 SAMPLE_M = 1.0
 """Spacing of the reference path's samples [m]."""
@@ -175,8 +188,11 @@ class PatternBuilder:
         region: BaseGeometry,
         airspace: Airspace,
         energy_margin: float = 0.03,
+        remnants: bool = False,
     ) -> None:
         self.scenario = scenario
+        self.remnants = remnants
+        self.footprint = footprint_of(scenario.sensor)
         self.speed = scenario.vehicle.speed_m_s
         self.radius_m = self.speed / scenario.omega_bound_rad_s  # tightest allowed turn
         self.region = region
@@ -267,12 +283,16 @@ class PatternBuilder:
         return best
 
     # -- assembly ----------------------------------------------------------------------------
-    def assemble(self, legs, pose=None, spent: float = 0.0) -> tuple[RefPath, list]:
+    def assemble(
+        self, legs, pose=None, spent: float = 0.0, uncovered: BaseGeometry | None = None
+    ) -> tuple[RefPath, list]:
         """Join legs in the order of their keys (lanes across the area, rings inwards); among
         legs of the same key the nearest first, each flown from its nearer end; energy-aware.
 
-        Starts at ``pose`` (default the entry) with ``spent`` of the budget used; returns the
-        path and the legs (or rest of a shortened leg) it leaves for later."""
+        Starts at ``pose`` (default the entry) with ``spent`` of the budget used and
+        ``uncovered`` (default: the whole region) still to see; returns the path and the
+        legs (or rest of a shortened leg) it leaves for later."""
+        spent_before = spent
         if pose is None:
             e = self.scenario.entry
             pose = (e.x_m, e.y_m, e.psi_rad)
@@ -302,11 +322,24 @@ class PatternBuilder:
             if keep < len(lx):
                 remaining.append((lx[keep - 1 :], ly[keep - 1 :], key))  # the rest, for later
                 break
-        return self.finish(parts, pose, n_legs), remaining
+        return self.finish(parts, pose, n_legs, spent_before, uncovered), remaining
 
-    def finish(self, parts: list[tuple], pose, n_legs: int) -> RefPath:
+    def finish(
+        self,
+        parts: list[tuple],
+        pose,
+        n_legs: int,
+        spent: float = 0.0,
+        uncovered: BaseGeometry | None = None,
+        remnants: bool | None = None,
+    ) -> RefPath:
         """The reference path of sampled pieces (x, y, psi, omega each) ending at ``pose``,
-        closed by the leg home; ``ParameterError`` if there is no way home."""
+        then the remnant visits the budget pays for (``remnants``, default the builder's;
+        ``spent`` of the budget used before the pieces, ``uncovered`` still to see before
+        them, default the region), closed by the leg home; ``ParameterError`` if there is
+        no way home."""
+        if (self.remnants if remnants is None else remnants) and parts:
+            parts, pose = self.visit_remnants(list(parts), pose, spent, uncovered)
         home = self.exit_leg(pose)
         if home is None:
             raise ParameterError(no_way_home(self.scenario, pose))
@@ -319,6 +352,71 @@ class PatternBuilder:
         keep = np.concatenate(([True], np.hypot(np.diff(x), np.diff(y)) > 1e-6))
         exit_start = int(np.count_nonzero(keep[:exit_start]))
         return RefPath(x[keep], y[keep], np.unwrap(p[keep]), w[keep], exit_start, n_legs)
+
+    def visit_remnants(
+        self,
+        parts: list[tuple],
+        pose,
+        spent: float = 0.0,
+        uncovered: BaseGeometry | None = None,
+    ) -> tuple[list[tuple], tuple]:
+        """Fly over what the pattern leaves uncovered while the budget pays for it.
+
+        A pattern's lanes and rings keep a footprint's reach inside the area, so they leave
+        its sharp corners, slivers between rings and lanes, and what they could not reach
+        (a lane too short, a piece cut off); a pattern that fits the field with budget to
+        spare goes home with it unused. Here, after the pattern, the largest uncovered
+        pieces of the region (of at least ``REMNANT_MIN_FRACTION`` of it) are candidates:
+        the vehicle flies a Dubins path that keeps the no-fly margin to the centre of a
+        piece's largest inscribed circle, heading away from where it is; each visit is
+        the one that covers the most per unit of budget among those whose cost and the
+        way home from their end fit the budget; up to ``REMNANT_VISITS`` visits. What the
+        path sees is its footprint's sweep, as the mission scores it. ``spent``: the budget
+        used before ``parts``; ``uncovered``: what was still to see before them.
+        """
+        spent += sum(self.budget.cost(p[0], p[1], p[3]) for p in parts)
+        left = self.region if uncovered is None else uncovered
+        if parts:
+            body = [np.concatenate([p[i] for p in parts]) for i in range(3)]
+            left = shapely.difference(left, self.footprint.sweep(*body))
+        keep_out = None if self.airspace.empty else self.airspace.keep_out
+        least = REMNANT_MIN_FRACTION * self.region.area
+        level, _ = self.budget.per_metre()
+        for _ in range(REMNANT_VISITS):
+            pieces = [g for g in shapely.get_parts(left) if g.area >= least]
+            pieces = sorted(pieces, key=lambda g: -g.area)[:REMNANT_CANDIDATES]
+            options = []
+            for piece in pieces:
+                tx, ty = shapely.get_coordinates(shapely.maximum_inscribed_circle(piece))[0]
+                if keep_out is not None and shapely.intersects_xy(keep_out, tx, ty):
+                    continue
+                h = math.atan2(ty - pose[1], tx - pose[0])
+                leg = self.connect(pose, (float(tx), float(ty), h))
+                if leg is None:
+                    continue
+                cost = self.budget.cost(leg[0], leg[1], leg[3])
+                home_least = level * math.hypot(tx - self.exit[0], ty - self.exit[1])
+                if spent + cost + home_least > self.budget.limit:
+                    continue  # not even the straight line home fits
+                seen = shapely.intersection(self.footprint.sweep(leg[0], leg[1], leg[2]), left)
+                if seen.area >= 0.5 * least:
+                    options.append((seen.area / max(cost, 1e-9), leg, cost))
+            chosen = None
+            for _, leg, cost in sorted(options, key=lambda o: -o[0]):
+                end = (float(leg[0][-1]), float(leg[1][-1]), float(leg[2][-1]))
+                home = self.exit_leg(end)
+                if home is not None and (
+                    spent + cost + self.budget.cost(home[0], home[1], home[3]) <= self.budget.limit
+                ):
+                    chosen = leg, cost, end
+                    break
+            if chosen is None:
+                break
+            leg, cost, pose = chosen
+            parts.append(leg)
+            spent += cost
+            left = shapely.difference(left, self.footprint.sweep(leg[0], leg[1], leg[2]))
+        return parts, pose
 
     def _next_leg(self, pose, legs):
         """The leg (and direction) whose clear connection from ``pose`` is shortest."""
