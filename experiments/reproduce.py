@@ -15,6 +15,7 @@ hang); concurrent sweeps on one folder are safe anyway (locks per run and per ta
 from __future__ import annotations
 
 import argparse
+import hashlib
 import itertools
 import json
 import os
@@ -177,14 +178,42 @@ def holder(results: Path) -> str:
         return "pid unknown"
 
 
+FIGURE_STAMP = "inputs.sha256"
+"""In the figures folder: the digest of everything the figures were last drawn from."""
+
+
+def figure_inputs_digest(results: Path) -> str:
+    """sha256 over what the figures are drawn from: the result tables (``results/*.csv``,
+    ``*.json``), the figure scripts and the package they import, each by name and content."""
+    tables = sorted([*results.glob("*.csv"), *results.glob("*.json")])
+    files = [(f"results/{p.name}", p) for p in tables]
+    code = sorted([*(REPO / "figures").glob("*.py"), *(REPO / "uavcover").rglob("*.py")])
+    files += [(p.relative_to(REPO).as_posix(), p) for p in code]
+    h = hashlib.sha256()
+    for name, path in files:
+        h.update(name.encode() + b"\0" + hashlib.sha256(path.read_bytes()).digest())
+    return h.hexdigest()
+
+
 def figures_current(figures: Path, results: Path) -> bool:
-    """True if every figure exists and is newer than the CSVs and the figure scripts."""
-    outputs = [figures / f"{n}.png" for n in FIGURES]
-    if not all(p.exists() for p in outputs):
+    """True if every figure exists and ``FIGURE_STAMP`` holds the digest of the inputs as
+    they are now (by content: a fresh clone's file times say nothing)."""
+    if not all((figures / f"{n}.png").exists() for n in FIGURES):
         return False
-    inputs = [*results.glob("*.csv"), *results.glob("*.json"), *(REPO / "figures").glob("*.py")]
-    newest = max((p.stat().st_mtime for p in inputs), default=0.0)
-    return min(p.stat().st_mtime for p in outputs) > newest
+    stamp = figures / FIGURE_STAMP
+    return stamp.exists() and stamp.read_text().strip() == figure_inputs_digest(results)
+
+
+def checked_experiments(names: list[str], results: Path) -> dict[str, int]:
+    """``up_to_date`` of every experiment, on both cores (each check composes every job's
+    config and verifies its cache entry)."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    if len(names) < 2:
+        return {n: up_to_date(n, results) for n in names}
+    with ProcessPoolExecutor(2, mp_context=get_context("spawn")) as pool:
+        return dict(zip(names, pool.map(up_to_date, names, [results] * len(names)), strict=True))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -221,8 +250,9 @@ def _reproduce(args) -> int:
     uavcover = str(Path(sys.executable).with_name("uavcover"))
     failed: list[str] = []
     flew = False
+    checked = {} if args.overrides else checked_experiments(args.experiments, args.results)
     for name in args.experiments:
-        runs = 0 if args.overrides else up_to_date(name, args.results)
+        runs = checked.get(name, 0)
         if runs:
             print(
                 f"[{name}] up to date: {runs} runs, every one in the cache under the current "
@@ -263,7 +293,7 @@ def _reproduce(args) -> int:
             ]
         )
     else:
-        print("figures: up to date (newer than every CSV and figure script)", flush=True)
+        print("figures: up to date (drawn from the results and scripts as they are)", flush=True)
     steps.append(
         [
             sys.executable,
@@ -279,6 +309,8 @@ def _reproduce(args) -> int:
     for cmd in steps:
         if run(cmd) != 0:
             failed.append(" ".join(cmd[1:]) + " failed")
+        elif cmd[1] == "figures/make_all.py":  # drawn from these inputs
+            (args.figures / FIGURE_STAMP).write_text(figure_inputs_digest(args.results) + "\n")
     print(f"reproduce: {time.perf_counter() - started:.1f} s wall", flush=True)
     if failed:
         print("reproduce: FAILED:\n  " + "\n  ".join(failed), file=sys.stderr)
