@@ -16,6 +16,12 @@ two-sided Wilcoxon signed-rank test (``scipy.stats.wilcoxon``). Verdicts:
 - a *similar* claim ("A and B cover about the same"): **holds** when the interval lies
   within +-margin, **contradicted** when it lies wholly outside it, **inconclusive**
   otherwise.
+
+A *bound* claim ("x stays below about b", Fig. 11's tracking error) compares no two
+formulations: its observations are the values themselves (one per scenario, per tau; pooled,
+each scenario's mean over tau), summed up by their median, their mean and the same bootstrap
+interval of the mean. It **holds** when the interval's upper end is at or under b, holds
+**partly** when that end is at or under a looser bound, and **does not hold** otherwise.
 """
 
 from __future__ import annotations
@@ -39,6 +45,8 @@ HOLDS, CONTRADICTED, NULL, INCONCLUSIVE = (
     "no detectable effect",
     "inconclusive",
 )
+PARTLY, DOES_NOT_HOLD = "partly", "does not hold"
+"""The other two verdicts of a *bound* claim (``below``)."""
 
 
 @dataclass(frozen=True)
@@ -139,6 +147,64 @@ def similar(d: np.ndarray, margin: float) -> Paired:
     return Paired(len(d), mean, low, high, signed_rank_p(d), verdict)
 
 
+@dataclass(frozen=True)
+class Bounded:
+    """The statistics of a *bound* claim's values: ``bound`` is the claimed one."""
+
+    n: int
+    mean: float
+    low: float
+    high: float
+    median: float
+    worst: float
+    over: int
+    """How many values exceed ``bound``."""
+    bound: float
+    verdict: str
+
+    def text(self, unit: str, spec: str = "{:.4f}") -> str:
+        """``mean 0.0061 % [0.0058, 0.0064], median 0.0060 %, max 0.0120 %, 0/30 above
+        0.35 %, N = 30`` (the interval: 95 %, of the mean)."""
+        if self.n == 0:
+            return "no runs"
+        f = spec.format
+        return (
+            f"mean {f(self.mean)} {unit} [{f(self.low)}, {f(self.high)}], median "
+            f"{f(self.median)} {unit}, max {f(self.worst)} {unit}, {self.over}/{self.n} above "
+            f"{self.bound:g} {unit}, N = {self.n}"
+        )
+
+
+def below(values: np.ndarray, bound: float, loose: float) -> Bounded:
+    """Statistics of a *bound* claim on ``values`` (lower is the claim's way): holds when
+    the upper end of the mean's interval is at or under ``bound``, partly when at or under
+    ``loose``, else does not hold; inconclusive on fewer than 2 values."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    low, high = interval(v)
+    if len(v) < 2:
+        verdict = INCONCLUSIVE
+    elif high <= bound:
+        verdict = HOLDS
+    elif high <= loose:
+        verdict = PARTLY
+    else:
+        verdict = DOES_NOT_HOLD
+    if len(v) == 0:
+        return Bounded(0, math.nan, low, high, math.nan, math.nan, 0, bound, verdict)
+    return Bounded(
+        len(v),
+        float(v.mean()),
+        low,
+        high,
+        float(np.median(v)),
+        float(v.max()),
+        int((v > bound).sum()),
+        bound,
+        verdict,
+    )
+
+
 def paired_differences(a: pd.DataFrame, b: pd.DataFrame, value: str, higher: bool) -> pd.DataFrame:
     """Per (tau, scenario) present in both, d = a - b (``higher``) or b - a: the claimed
     winner's advantage. Columns tau_s, scenario_index, d."""
@@ -162,8 +228,8 @@ def with_scenarios(frame: pd.DataFrame) -> pd.DataFrame:
 class ClaimStats:
     """A claim judged per tau and pooled over tau."""
 
-    per_tau: dict[float, Paired]
-    pooled: Paired
+    per_tau: dict[float, Paired | Bounded]
+    pooled: Paired | Bounded
 
     @property
     def tau_holding(self) -> int:
@@ -173,19 +239,32 @@ class ClaimStats:
 def judge(diffs: pd.DataFrame, kind: str = "better", margin: float = 0.0) -> ClaimStats:
     """Judge paired differences (``paired_differences``'s table, or any with tau_s,
     scenario_index and d) per tau and pooled over tau (each scenario's mean over tau)."""
-    test = better if kind == "better" else (lambda d: similar(d, margin))
+    return _judged(diffs, better if kind == "better" else (lambda d: similar(d, margin)))
+
+
+def judge_below(values: pd.DataFrame, bound: float, loose: float) -> ClaimStats:
+    """Judge a *bound* claim (``below``) on a table with tau_s, scenario_index and d (the
+    values themselves, one per scenario and tau) per tau and pooled over tau (each
+    scenario's mean over tau)."""
+    return _judged(values, lambda d: below(d, bound, loose))
+
+
+def _judged(table: pd.DataFrame, test) -> ClaimStats:
     per_tau = {
-        float(tau): test(group["d"].to_numpy()) for tau, group in diffs.groupby("tau_s", sort=True)
+        float(tau): test(group["d"].to_numpy()) for tau, group in table.groupby("tau_s", sort=True)
     }
-    pooled = test(diffs.groupby("scenario_index")["d"].mean().to_numpy())
+    pooled = test(table.groupby("scenario_index")["d"].mean().to_numpy())
     return ClaimStats(per_tau, pooled)
 
 
 __all__ = [
+    "Bounded",
     "ClaimStats",
     "Paired",
+    "below",
     "better",
     "judge",
+    "judge_below",
     "paired_differences",
     "similar",
     "with_scenarios",

@@ -24,6 +24,18 @@ import claims  # noqa: E402
 REPO = Path(__file__).resolve().parent.parent
 PAPER_BOUND = 0.3142
 EQ3_BOUND = 0.7699
+TRACKING_BOUND_PCT = 0.35
+"""Fig. 11's claim: the tracking error (reading A) stays below about 0.35 % (Sec. 5.2)."""
+TRACKING_PARTLY_PCT = 1.0
+"""Fig. 11's claim holds *partly* up to this tracking error [%]."""
+TRACKING_RULE = (
+    f"*holds* when the upper end of the bootstrap {100 * claims.CONFIDENCE:g} % confidence "
+    f"interval of the scenarios' mean peak A is at or under {TRACKING_BOUND_PCT:g} %, "
+    f"*partly* when it is at or under {TRACKING_PARTLY_PCT:g} %, otherwise *does not hold* "
+    "(per tau over its scenarios; pooled over tau, on each scenario's mean peak A over the "
+    "tau values)"
+)
+"""Fig. 11's verdict rule over the scenarios, as the report states it."""
 log = logging.getLogger("report")
 
 
@@ -79,6 +91,8 @@ class Claim:
     stats: claims.ClaimStats | None = None
     paper: str = ""
     unit: str = ""
+    spec: str = "{:+.1f}"
+    """How the per-tau table writes this claim's numbers."""
 
 
 def better(a: pd.Series, b: pd.Series, higher: bool) -> tuple[int, int, float]:
@@ -187,7 +201,13 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
     summary_path = results / "fig10_11_tau6_summary.json"
     if len(f10) and summary_path.exists():
         s6 = json.loads(summary_path.read_text())
+        if int(s6.get("scenario_index", 0) or 0) != 0:
+            log.warning(
+                "fig10_11_tau6_summary.json is scenario %s's, not the paper's (0)",
+                s6["scenario_index"],
+            )
         r6 = tau6_tracking(results, s6)
+        n10 = scenario_count(f10)
         by_tau = {k: optional_series(f10, k) for k in tracking.KEYS}
         worst = by_tau[tracking.KEY]
         over_tau = (
@@ -206,9 +226,14 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
             f"mission's final distance flown (B) peaks at "
             f"{r6[tracking.KEY_FINAL_DISTANCE]:.3f} %; against the open-loop 3-DOF path of "
             "the commanded turn rates from the entry, never re-anchored, divided by the final "
-            f"distance (C), at {r6[tracking.KEY_OPEN_LOOP]:.3f} %. {over_tau} Fig. 11's "
-            "verdict rests on A: *holds* at or under 0.35 %, *partly* up to 1 %, otherwise "
-            "*does not hold*.",
+            f"distance (C), at {r6[tracking.KEY_OPEN_LOOP]:.3f} %. {over_tau} In the paper's "
+            "scenario alone, Fig. 11's verdict rests on its tau = 6 s mission's A: *holds* at "
+            f"or under {TRACKING_BOUND_PCT:g} %, *partly* up to {TRACKING_PARTLY_PCT:g} %, "
+            f"otherwise *does not hold*. Over the {n10} scenario{'s' * (n10 != 1)} flown per "
+            f"tau (the claims table below), the claim {TRACKING_RULE}.",
+            "",
+            "The paper's scenario"
+            + (f", and the median peak A over all {n10} scenarios:" if n10 > 1 else ":"),
             "",
             table(
                 f10,
@@ -221,24 +246,21 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
                         by_tau[tracking.KEY_FINAL_DISTANCE], "{:.3f}"
                     ),
                     "C: open-loop plan %": formatted(by_tau[tracking.KEY_OPEN_LOOP], "{:.3f}"),
-                },
+                }
+                | (
+                    {
+                        f"A, median over {n10} scenarios %": formatted(
+                            median_series(f10, tracking.KEY), "{:.3f}"
+                        )
+                    }
+                    if n10 > 1 and tracking.KEY in f10
+                    else {}
+                ),
                 "{}",
             ),
             "",
         ]
-        e6 = r6[tracking.KEY]
-        verdict = "holds" if e6 <= 0.35 else "partly" if e6 <= 1.0 else "does not hold"
-        found.append(
-            Claim(
-                "11",
-                "tracking error of the 6-DOF stays below about 0.35 % (tau = 6 s)",
-                verdict,
-                f"A (the paper's reading, % of distance so far): max {e6:.3f} % at tau = 6 s"
-                + (f", worst over tau {worst.max():.3f} %" if len(worst) else "")
-                + f"; B (% of final distance) {r6[tracking.KEY_FINAL_DISTANCE]:.3f} %; "
-                f"C (open-loop plan) {r6[tracking.KEY_OPEN_LOOP]:.3f} %",
-            )
-        )
+        found.append(tracking_claim(f10, r6, worst))
 
     # Figs. 12-14: pairs of formulations over tau
     eq3 = {"turn_rates": "range", "omega_bound_rad_s": EQ3_BOUND}
@@ -324,6 +346,34 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
     out += envelope_section(results)
     out += claims_section(found)
     return "\n".join(out) + "\n", found
+
+
+def tracking_claim(frame: pd.DataFrame, r6: dict[str, float], worst: pd.Series) -> Claim:
+    """Fig. 11's claim (A stays below about 0.35 %) judged over the scenarios on each run's
+    peak A (``TRACKING_RULE``), with the paper's tau = 6 s mission's verdict by its threshold
+    (readings ``r6``; ``worst``: the paper scenario's peak A by tau)."""
+    text = "tracking error of the 6-DOF stays below about 0.35 % (the paper: at tau = 6 s)"
+    e6 = r6[tracking.KEY]
+    paper = (
+        "holds"
+        if e6 <= TRACKING_BOUND_PCT
+        else "partly"
+        if e6 <= TRACKING_PARTLY_PCT
+        else "does not hold"
+    )
+    single = (
+        f"A (the paper's reading, % of distance so far): max {e6:.3f} % at tau = 6 s"
+        + (f", worst over tau {worst.max():.3f} %" if len(worst) else "")
+        + f"; B (% of final distance) {r6[tracking.KEY_FINAL_DISTANCE]:.3f} %; "
+        f"C (open-loop plan) {r6[tracking.KEY_OPEN_LOOP]:.3f} %"
+    )
+    if tracking.KEY not in frame:  # a table written before the column: the mission alone
+        return Claim("11", text, paper, single, paper=paper)
+    rows = claims.with_scenarios(frame).drop_duplicates(["tau_s", "scenario_index"])
+    peaks = rows.assign(d=rows[tracking.KEY])[["tau_s", "scenario_index", "d"]]
+    judged = claims.judge_below(peaks, TRACKING_BOUND_PCT, TRACKING_PARTLY_PCT)
+    numbers = f"peak A: {judged.pooled.text('%')}; the paper's scenario: {single}"
+    return Claim("11", text, judged.pooled.verdict, numbers, judged, paper, "%", "{:.4f}")
 
 
 NOMINAL_DURATION_S = 420.0
@@ -446,10 +496,16 @@ def claims_section(found: list[Claim]) -> list[str]:
         "**inconclusive**. The last column is the verdict the paper's scenario alone gives "
         "by the single-mission rule used before scenarios (better on average over tau and "
         "at two thirds or more of the tau values: *holds*; one of the two or half the tau: "
-        "*partly*; else *does not hold*; Fig. 11's by its threshold).",
+        "*partly*; else *does not hold*; Fig. 11's by its threshold on the tau = 6 s "
+        "mission).",
+        "",
+        "Fig. 11's claim (the 6-DOF's tracking error stays below about "
+        f"{TRACKING_BOUND_PCT:g} %) is a bound, not a comparison: its observations are each "
+        "mission's peak tracking error A, summed up by their mean with the same bootstrap "
+        f"interval, their median and their maximum. It {TRACKING_RULE}.",
         "",
         "| figure | claim | verdict | pooled difference [95 % CI], Wilcoxon p, N scenarios "
-        "| tau where it holds | the paper's scenario alone |",
+        "(Fig. 11: the peak A) | tau where it holds | the paper's scenario alone |",
         "|---|---|---|---|---|---|",
     ]
     for c in found:
@@ -465,11 +521,12 @@ def claims_section(found: list[Claim]) -> list[str]:
     if not judged:
         return out + [""]
     taus = sorted(set().union(*[set(c.stats.per_tau) for c in judged]))
-    mark = {claims.HOLDS: " ✓", claims.CONTRADICTED: " ✗"}
+    mark = {claims.HOLDS: " ✓", claims.CONTRADICTED: " ✗", claims.DOES_NOT_HOLD: " ✗"}
     out += [
         "",
         "Per tau: the mean difference in the claimed direction [95 % CI] over the scenarios "
-        "(✓ holds, ✗ contradicted, unmarked: no detectable effect or inconclusive):",
+        "(Fig. 11: the mean peak A [95 % CI]; ✓ holds, ✗ contradicted or does not hold, "
+        "unmarked: no detectable effect, inconclusive or partly):",
         "",
         "| tau [s] | " + " | ".join(f"{c.figure} [{c.unit}]" for c in judged) + " |",
         "|---|" + "---|" * len(judged),
@@ -478,10 +535,11 @@ def claims_section(found: list[Claim]) -> list[str]:
         cells = []
         for c in judged:
             p = c.stats.per_tau.get(tau)
+            f = c.spec.format
             cells.append(
                 "-"
                 if p is None
-                else f"{p.mean:+.1f} [{p.low:+.1f}, {p.high:+.1f}]{mark.get(p.verdict, '')}"
+                else f"{f(p.mean)} [{f(p.low)}, {f(p.high)}]{mark.get(p.verdict, '')}"
             )
         out.append(f"| {tau:g} | " + " | ".join(cells) + " |")
     return out + [""]
