@@ -378,7 +378,8 @@ def load_mission(
     results: Path, experiment: str = "fig10_11", tau_s: float = 6.0
 ) -> tuple[pd.DataFrame, dict]:
     """The trajectory and summary of one mission: ``<experiment>_tau<tau>_{trajectory.csv,
-    summary.json}`` (Figs. 10-11 use the tau = 6 s run)."""
+    summary.json}`` (Figs. 10-11 use the tau = 6 s run of the paper's scenario; another
+    scenario's is drawn with a logged warning)."""
     stem = Path(results) / f"{experiment}_tau{tau_s:g}"
     traj, summ = Path(f"{stem}_trajectory.csv"), Path(f"{stem}_summary.json")
     for path in (traj, summ):
@@ -390,6 +391,9 @@ def load_mission(
         raise ValueError(f"{traj}: missing column(s) {sorted(need - set(frame.columns))}")
     frame = frame.sort_values("t_s", kind="stable").reset_index(drop=True)
     summary = json.loads(summ.read_text())
+    index = summary.get(SCENARIO_COLUMN) or PAPER_SCENARIO
+    if int(index) != PAPER_SCENARIO:
+        log.warning("%s: scenario %s's mission, not the paper's (%d)", summ, index, PAPER_SCENARIO)
     return frame, summary
 
 

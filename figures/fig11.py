@@ -6,7 +6,8 @@ The paper's measure (Sec. 5.2), read as in docs/reproduction.md (reading A of
 and the flown one (x, y), as % of the distance travelled up to that sample (floored at
 100 m). (a) over the tau = 6 s mission, its maximum marked, with the paper's 0.35 % and the
 other two readings' maxima for reference; (b), beyond the paper, its maximum for each run of
-the fig10_11 sweep vs tau (the ``tracking_error_pct`` column).
+the fig10_11 sweep vs tau (the ``tracking_error_pct`` column), in the paper's scenario only
+(scenario 0; the sweep's other scenarios are judged in docs/results.md's claims table).
 Reads ``results/fig10_11_tau6_trajectory.csv``, ``..._summary.json`` and ``fig10_11.csv``.
 """
 
@@ -148,6 +149,7 @@ def plot_sweep(ax: Axes, results: Path, tau: float, e_max: float) -> pd.DataFram
         )
         ax.set_title(WORST.title)
         return pd.DataFrame()
+    frame = frame.loc[common.scenario_keys(frame) == str(common.PAPER_SCENARIO)]
     points = common.series_points(frame, SWEEP, [WORST.column], f"{NAME} ({EXPERIMENT}.csv)")
     common.plot_vs_tau(ax, points, SWEEP, WORST, taus)
     ax.axhline(common.PAPER_TRACKING_ERROR_PCT, color="0.3", ls="--", lw=1.2, label=PAPER_LABEL)

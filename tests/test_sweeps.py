@@ -113,9 +113,35 @@ def test_a_sweep_flies_every_scenario_of_every_job(tmp_path):
     assert len(drawn.drop_duplicates()) == 3  # three different entries
 
 
+def test_the_exported_example_run_is_the_paper_scenarios(tmp_path):
+    # Figs. 10-11 draw the exported tau = 6 s run: of the 3 scenarios flown there, scenario 0
+    proc = sweep(
+        tmp_path,
+        "experiment=fig10_11",
+        "tau=6",
+        "mission.max_steps=2",
+        "scenario.count=3",
+        sim="kinematic",
+    )
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
+    assert sorted(read(tmp_path, "fig10_11")["scenario_index"]) == [0, 1, 2]
+    summary = json.loads((tmp_path / "results" / "fig10_11_tau6_summary.json").read_text())
+    assert summary["scenario_index"] == 0
+    assert (summary["entry_x_m"], summary["entry_y_m"], summary["entry_heading_deg"]) == (
+        10.0,
+        10.0,
+        45.0,
+    )
+
+
 def test_a_failing_run_is_recorded_and_the_others_finish(tmp_path):
     proc = sweep(
-        tmp_path, "experiment=fig10_11", "tau=2,-1,3", "mission.max_steps=2", sim="kinematic"
+        tmp_path,
+        "experiment=fig10_11",
+        "tau=2,-1,3",
+        "mission.max_steps=2",
+        "scenario.count=1",
+        sim="kinematic",
     )
     assert proc.returncode == 1
     assert "failed" in proc.stderr.splitlines()[-1] and "tau=-1" in proc.stderr.splitlines()[-1]
@@ -167,7 +193,8 @@ def test_sweep_through_submitit_local(tmp_path):
 
 # -- issue 9: a verified cache, safe concurrency, sweeps that finish, tidy ad-hoc tables ----
 
-KINEMATIC = ["sim=kinematic", "mission.max_steps=2"]
+KINEMATIC = ["sim=kinematic", "mission.max_steps=2", "scenario.count=1"]
+"""The 3-DOF, two steps, the paper's scenario only: a sweep that takes seconds."""
 
 
 def adhoc(tmp_path, *args):
@@ -213,13 +240,13 @@ def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, m
         reproduce, "sweep_jobs", lambda name, results: [[*job, f"results_dir={results}"]]
     )
     results = tmp_path / "results"
-    assert sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic").returncode == EARLY
+    assert sweep(tmp_path, *job[:2], *KINEMATIC[1:], sim="kinematic").returncode == EARLY
     assert reproduce.up_to_date("fig10_11", results) == 1
     (key,) = pd.read_csv(results / "fig10_11.csv")["run_key"]
     good = (results / "runs" / key / "trajectory.csv").read_bytes()
     os.truncate(results / "runs" / key / "trajectory.csv", 1000)
     assert reproduce.up_to_date("fig10_11", results) == 0
-    again = sweep(tmp_path, *job[:2], "mission.max_steps=2", sim="kinematic")
+    again = sweep(tmp_path, *job[:2], *KINEMATIC[1:], sim="kinematic")
     logged = [ln for ln in (again.stdout + again.stderr).splitlines() if "verification" in ln]
     assert again.returncode == EARLY and len(logged) == 1
     assert key in logged[0] and "trajectory.csv: 1000 bytes" in logged[0]

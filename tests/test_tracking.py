@@ -140,7 +140,8 @@ def test_the_report_judges_fig11_on_reading_a_and_shows_all_three(tmp_path):
     pd.DataFrame(rows).to_csv(tmp_path / "fig10_11.csv", index=False)
     _, claims = report.build(tmp_path, tmp_path)
     (claim,) = [c for c in claims if c.figure == "11"]
-    assert claim.verdict == "partly"  # A = 0.5 %: above 0.35, within 1 %
+    assert claim.paper == "partly"  # A = 0.5 %: above 0.35, within 1 %
+    assert claim.verdict == "inconclusive"  # over one scenario: it decides nothing
     for text in ("0.500 %", "0.020 %", "0.900 %"):
         assert text in claim.numbers
     # an old summary without the keys: the readings come from the trajectory
@@ -149,5 +150,5 @@ def test_the_report_judges_fig11_on_reading_a_and_shows_all_three(tmp_path):
     (tmp_path / "fig10_11_tau6_summary.json").write_text(json.dumps(summary))
     _, claims = report.build(tmp_path, tmp_path)
     (claim,) = [c for c in claims if c.figure == "11"]
-    assert claim.verdict == "does not hold"  # 2 m over the first 100 m: 2 %
+    assert claim.paper == "does not hold"  # 2 m over the first 100 m: 2 %
     assert f"{100 * 2.0 / tracking.MIN_DISTANCE_M:.3f} %" in claim.numbers
