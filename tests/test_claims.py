@@ -122,3 +122,51 @@ def test_the_interval_is_reproducible():
     a, b = two_formulations(effect=1.0)
     diffs = claims.paired_differences(a, b, "coverage_pct", higher=True)
     assert claims.judge(diffs).pooled == claims.judge(diffs).pooled
+
+
+def peaks(level: float, spread: float, seed: int = 2) -> pd.DataFrame:
+    """A bound claim's table: each (tau, scenario)'s peak value, ``level`` times a scenario's
+    own factor plus noise (tau_s, scenario_index, d)."""
+    rng = np.random.default_rng(seed)
+    factor = rng.uniform(0.8, 1.2, N)
+    rows = [
+        {"tau_s": tau, "scenario_index": k, "d": level * factor[k] + rng.normal(0.0, spread)}
+        for tau in TAUS
+        for k in range(N)
+    ]
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize(
+    ("level", "verdict"),
+    [
+        (0.01, claims.HOLDS),  # far under 0.35 %
+        (0.34, claims.PARTLY),  # the mean under 0.35 %, its interval's upper end above
+        (0.6, claims.PARTLY),  # above 0.35 %, within 1 %
+        (2.0, claims.DOES_NOT_HOLD),
+    ],
+)
+def test_a_bound_claim_is_judged_on_the_upper_end_of_the_means_interval(level, verdict):
+    judged = claims.judge_below(peaks(level, 0.05 * level + 0.01), bound=0.35, loose=1.0)
+    assert judged.pooled.verdict == verdict
+    assert judged.pooled.n == N and judged.pooled.low <= judged.pooled.mean <= judged.pooled.high
+    if verdict == claims.PARTLY and level < 0.35:
+        assert judged.pooled.mean < 0.35 < judged.pooled.high  # the borderline case
+
+
+def test_a_bound_claim_counts_the_tau_where_it_holds():
+    table = peaks(0.01, 0.002)
+    table.loc[table["tau_s"] == TAUS[-1], "d"] += 1.5  # one tau well above the bound
+    judged = claims.judge_below(table, bound=0.35, loose=1.0)
+    assert judged.tau_holding == len(TAUS) - 1
+    assert judged.per_tau[TAUS[-1]].verdict == claims.DOES_NOT_HOLD
+    assert judged.per_tau[TAUS[-1]].over == N
+
+
+def test_a_bound_claims_summary_is_its_values():
+    values = np.array([0.1, 0.2, 0.3, 0.5])
+    got = claims.below(values, bound=0.35, loose=1.0)
+    assert (got.n, got.median, got.worst, got.over) == (4, 0.25, 0.5, 1)
+    assert got.mean == pytest.approx(0.275)
+    assert "1/4 above 0.35 %" in got.text("%") and "N = 4" in got.text("%")
+    assert claims.below(values[:1], 0.35, 1.0).verdict == claims.INCONCLUSIVE  # one run

@@ -1,6 +1,7 @@
 """The report's verdicts (experiments/report.py) on small synthetic tables: a clear effect
 holds, a null effect shows none, a reversed effect is contradicted."""
 
+import json
 import sys
 
 import numpy as np
@@ -110,3 +111,69 @@ def test_a_similarity_claim_within_its_margin_holds_and_far_outside_is_contradic
     far.to_csv(results / "fig14_15.csv", index=False)
     found = {c.figure: c for c in report.build(results, tmp_path)[1]}
     assert found["14a"].verdict == "contradicted"
+
+
+def fig10_11_results(tmp_path, level_pct: float, scenarios: int, seed: int = 7):
+    """A results folder with fig10_11.csv (each run's peak A about ``level_pct`` %) and the
+    exported tau = 6 s summary of the paper's scenario (its A: 0.2 %)."""
+    from uavcover import tracking
+
+    rng = np.random.default_rng(seed)
+    rows = [
+        {
+            "status": "ok",
+            "tau_s": tau,
+            "scenario_index": k,
+            "coverage_pct": rng.uniform(60, 80),
+            "exit_distance_m": rng.uniform(40, 300),
+            "duration_s": 400.0,
+            tracking.KEY: level_pct * rng.uniform(0.8, 1.2),
+            tracking.KEY_FINAL_DISTANCE: 0.01,
+            tracking.KEY_OPEN_LOOP: 0.7,
+        }
+        for tau in TAUS
+        for k in range(scenarios)
+    ]
+    results = tmp_path / "results"
+    results.mkdir()
+    frame = pd.DataFrame(rows)
+    if scenarios == 1:  # as written before scenarios existed
+        frame = frame.drop(columns="scenario_index")
+    frame.to_csv(results / "fig10_11.csv", index=False)
+    summary = {
+        "coverage_pct": 70.0,
+        "exit_distance_m": 100.0,
+        "duration_s": 400.0,
+        "end_reason": "energy",
+        "scenario_index": 0,
+        tracking.KEY: 0.2,
+        tracking.KEY_FINAL_DISTANCE: 0.01,
+        tracking.KEY_OPEN_LOOP: 0.7,
+    }
+    (results / "fig10_11_tau6_summary.json").write_text(json.dumps(summary))
+    return results
+
+
+@pytest.mark.parametrize(
+    ("level", "verdict"),
+    [(0.01, "holds"), (0.345, "partly"), (3.0, "does not hold")],
+)
+def test_fig11s_claim_is_judged_over_the_scenarios(tmp_path, level, verdict):
+    text, found = report.build(fig10_11_results(tmp_path, level, SCENARIOS), tmp_path)
+    (claim,) = [c for c in found if c.figure == "11"]
+    assert claim.verdict == verdict and claim.stats.pooled.n == SCENARIOS
+    assert claim.paper == "holds"  # the paper's tau = 6 s mission alone: A = 0.2 %
+    assert claim.stats.tau_holding == (len(TAUS) if verdict == "holds" else 0)
+    if verdict == "partly":  # the borderline: a mean under 0.35 %, its interval above
+        assert claim.stats.pooled.mean < 0.35 < claim.stats.pooled.high
+    assert f"| 11 | {claim.claim} | **{verdict}** |" in text
+    assert f"| {claim.stats.tau_holding}/{len(TAUS)} | holds |" in text
+    assert "upper end of the bootstrap 95 % confidence interval" in text  # the rule, stated
+    assert f"A, median over {SCENARIOS} scenarios %" in text
+
+
+def test_the_report_builds_from_a_fig10_11_table_of_one_scenario(tmp_path):
+    text, found = report.build(fig10_11_results(tmp_path, 0.01, 1), tmp_path)
+    (claim,) = [c for c in found if c.figure == "11"]
+    assert claim.verdict == "inconclusive" and claim.paper == "holds"  # one decides nothing
+    assert claim.stats.pooled.n == 1 and "median over" not in text
