@@ -149,6 +149,8 @@ def up_to_date(name: str, results: Path) -> int:
     if export is not None:
         tau = float(export)
         at = rows[(rows["tau_s"] - tau).abs() < 1e-9]
+        if "scenario_index" in at:  # the figure's example is the paper's scenario, 0
+            at = at[at["scenario_index"] == 0]
         if at.empty or not export_is_current(results, name, tau, str(at.iloc[0]["run_key"])):
             print(f"[{name}] the exported tau = {tau:g} s run differs from its cache entry")
             return 0

@@ -325,9 +325,11 @@ def finish(
 
 
 def export_trajectory(frame: pd.DataFrame, results_dir: Path, experiment: str, tau: float):
-    """Copy the run at ``tau`` (the figure's example mission) out of the cache, from a
-    verified entry only, next to the experiment's table."""
+    """Copy the run at ``tau`` of the paper's scenario (the figure's example mission, scenario
+    0) out of the cache, from a verified entry only, next to the experiment's table."""
     ok = frame[(frame["status"] == "ok") & ((frame["tau_s"] - tau).abs() < 1e-9)]
+    if "scenario_index" in ok:
+        ok = ok[ok["scenario_index"] == 0]
     if ok.empty:
         return
     key = str(ok.iloc[0]["run_key"])
