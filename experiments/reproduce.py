@@ -187,7 +187,11 @@ FIGURE_STAMP = "inputs.sha256"
 def figure_inputs_digest(results: Path) -> str:
     """sha256 over what the figures are drawn from: the result tables (``results/*.csv``,
     ``*.json``), the figure scripts and the package they import, each by name and content."""
-    tables = sorted([*results.glob("*.csv"), *results.glob("*.json")])
+    tables = sorted(
+        p
+        for p in [*results.glob("*.csv"), *results.glob("*.json")]
+        if not p.name.startswith(".")  # .reproduce.json: the running reproduce's pid
+    )
     files = [(f"results/{p.name}", p) for p in tables]
     code = sorted([*(REPO / "figures").glob("*.py"), *(REPO / "uavcover").rglob("*.py")])
     files += [(p.relative_to(REPO).as_posix(), p) for p in code]
