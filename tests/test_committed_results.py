@@ -29,7 +29,7 @@ FIGURES = [
 @pytest.mark.parametrize(
     "experiment, overrides, where",
     [
-        ("fig10_11", ["tau=6"], {"tau_s": 6.0}),
+        ("fig10_11", ["tau=6"], {"tau_s": 6.0, "scenario_index": 0}),
         (
             "fig14_15",
             ["tau=4", "constraint=time"],

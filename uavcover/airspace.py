@@ -16,7 +16,6 @@ import math
 
 import numpy as np
 import shapely
-from scipy.sparse.csgraph import dijkstra
 
 from .coverage import check_region, parse_region
 from .params import Scenario
@@ -141,6 +140,8 @@ class Airspace:
         if self.keep_out is None or self._visible(a[None], b[None])[0]:
             return np.vstack([a, b])
         nodes = np.vstack([a, b, self._nodes])
+        from scipy.sparse.csgraph import dijkstra  # on first use: a start-up cost otherwise
+
         dist, pred = dijkstra(self.visibility_graph(nodes), indices=0, return_predecessors=True)
         if not np.isfinite(dist[1]):
             return None
@@ -161,6 +162,8 @@ class Airspace:
         key = (float(g[0]), float(g[1]))
         if key not in self._to_goal:  # node -> goal distances, once per goal
             nodes = np.vstack([g, self._nodes])
+            from scipy.sparse.csgraph import dijkstra
+
             self._to_goal[key] = dijkstra(self.visibility_graph(nodes), indices=0)[1:]
         to_goal = self._to_goal[key]
         n, m = len(points), len(self._nodes)
@@ -198,6 +201,8 @@ class Airspace:
         if seen.all() or len(self._nodes) == 0:
             return np.where(seen, direct, np.inf)
         if self._apsp is None:  # node -> node route lengths, once
+            from scipy.sparse.csgraph import dijkstra
+
             self._apsp = dijkstra(self.visibility_graph(self._nodes))
         k = len(self._nodes)
 

@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from .params import G_M_S2
 
@@ -120,14 +119,16 @@ class TurnModel:
         command), eqs. (5h)-(5i) with the turn rate of each interval.
 
         Returns x, y, psi at t = dt, ..., steps dt (as :func:`propagate`) and the turn rate of
-        each interval. The roll is flown by ``_roll_path`` (compiled: the planner predicts
-        thousands of candidates a mission, each a few dozen samples).
+        each interval. The roll is flown by ``rollpath.roll_path`` (compiled: the planner
+        predicts thousands of candidates a mission, each a few dozen samples).
         """
         omega0 = omega_rad_s if omega0_rad_s is None else omega0_rad_s
         if self.roll_rate_rad_s is None or omega0 == omega_rad_s:
             x, y, psi = propagate(x_m, y_m, psi_rad, omega_rad_s, self.speed_m_s, dt_s, steps)
             return x, y, psi, np.full(steps, float(omega_rad_s))
-        return _roll_path(
+        from .rollpath import roll_path  # numba, loaded by the roll model's first use only
+
+        return roll_path(
             float(x_m),
             float(y_m),
             float(psi_rad),
@@ -141,63 +142,3 @@ class TurnModel:
             G_M_S2,
             ROLL_SUBSTEPS,
         )
-
-
-@njit(cache=True)
-def _roll_time(d, p, a):
-    """``TurnModel.roll_time_s`` for a bank change of ``d`` [s]."""
-    if d >= p * p / a:
-        return d / p + p / a
-    return 2.0 * math.sqrt(d / a)
-
-
-@njit(cache=True)
-def _roll_path(x0, y0, psi0, omega0, omega1, v, dt, steps, p, a, g, substeps):
-    """``TurnModel.propagate`` with a roll from the bank of ``omega0`` to that of ``omega1``:
-    the bank follows ``TurnModel.bank``; the heading turned, g tan(phi) / v, is integrated by
-    the trapezoid rule on ``substeps`` sub-steps per interval over the roll, then grows at
-    ``omega1``; each interval's mean rate is then flown as eqs. (5h)-(5i)."""
-    phi0, phi1 = math.atan(omega0 * v / g), math.atan(omega1 * v / g)
-    d = abs(phi1 - phi0)
-    sign = 1.0 if phi1 >= phi0 else -1.0
-    total = _roll_time(d, p, a) if math.isfinite(a) else d / p
-    t_end = dt * steps
-    t_roll = min(total, t_end)
-    nf = max(2, int(math.ceil(t_roll / dt)) * substeps + 1)
-    fine = np.linspace(0.0, t_roll, nf)
-    turned_fine = np.zeros(nf)
-    w_prev = 0.0
-    for j in range(nf):
-        t = fine[j]
-        if not math.isfinite(a):
-            rolled = min(p * t, d)
-        else:
-            peak = min(p, math.sqrt(d * a))
-            ta = peak / a
-            tt = min(max(t, 0.0), total)
-            rise = 0.5 * a * min(tt, ta) ** 2
-            hold = peak * min(max(tt - ta, 0.0), total - 2.0 * ta)
-            tail = min(max(tt - (total - ta), 0.0), ta)
-            fall = peak * tail - 0.5 * a * tail * tail
-            rolled = min(rise + hold + fall, d)
-        w = g * math.tan(phi0 + sign * rolled) / v
-        if j > 0:
-            turned_fine[j] = turned_fine[j - 1] + 0.5 * (w + w_prev) * (fine[j] - fine[j - 1])
-        w_prev = w
-    times = dt * np.arange(steps + 1)
-    turned = np.empty(steps + 1)
-    for i in range(steps + 1):
-        if times[i] <= t_roll:
-            turned[i] = np.interp(times[i], fine, turned_fine)
-        else:
-            turned[i] = turned_fine[nf - 1] + omega1 * (times[i] - t_roll)
-    rate = np.empty(steps)
-    x, y, psi = np.empty(steps), np.empty(steps), np.empty(steps)
-    heading, px, py, step = psi0, 0.0, 0.0, v * dt
-    for i in range(steps):
-        rate[i] = (turned[i + 1] - turned[i]) / dt
-        heading += rate[i] * dt
-        px += math.cos(heading)
-        py += math.sin(heading)
-        psi[i], x[i], y[i] = heading, x0 + step * px, y0 + step * py
-    return x, y, psi, rate

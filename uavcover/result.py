@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from shapely.geometry.base import BaseGeometry
 
 from . import tracking
 from .airspace import Airspace
 from .footprint import footprint_of
 from .params import Camera, Scenario
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def _clearance(scenario: Scenario, x: np.ndarray, y: np.ndarray) -> float | None:
@@ -79,6 +82,8 @@ class MissionResult:
 
     def to_frame(self) -> pd.DataFrame:
         """The trajectory, one row per integration step (the start state is row 0)."""
+        import pandas as pd  # here: a command that fails on its input never loads it
+
         e = self.scenario.entry
         seen = float(
             footprint_of(self.scenario.sensor)

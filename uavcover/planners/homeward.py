@@ -10,7 +10,6 @@ import math
 
 import numpy as np
 import shapely
-from scipy.sparse.csgraph import dijkstra
 
 from .. import dubins
 from ..airspace import ROUTE_QUAD_SEGS, Airspace
@@ -61,6 +60,8 @@ class WayHome:
     def _hops(self) -> np.ndarray:
         if self._next is None:  # the route graph's shortest-path tree to the goal, once
             graph = self.space.visibility_graph(np.vstack([self.goal, self.nodes]))
+            from scipy.sparse.csgraph import dijkstra  # on first use, as in airspace
+
             _, pred = dijkstra(graph, indices=0, return_predecessors=True)
             self._next = pred[1:] - 1
         return self._next
