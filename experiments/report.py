@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from uavcover import tracking
+from uavcover.planners.survey import SurveySettings
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # a script folder: claims.py beside
 import claims  # noqa: E402
@@ -568,8 +569,11 @@ def baselines_section(frame: pd.DataFrame) -> list[str]:
         "+-0.3142 rad/s bound for every planner (turns no tighter than 45 m), rhc at "
         "tau = 6 s. Boustrophedon and spiral are energy-aware: they stop adding lanes or "
         "rings when the rest of the path and the leg to the exit would not fit the battery "
-        "(keeping 3 % in reserve for tracking), and near the end of their last leg they "
-        "re-plan the unflown legs with what the battery really has left.",
+        f"(keeping {100 * SurveySettings.energy_margin:g} % in reserve for tracking); "
+        "near the end of their last leg they re-plan the unflown legs, or visit the "
+        "remnants they left, with what the battery really has left, and over the last "
+        "30 % of the budget they trim the rest of the path to the overhead the flight has "
+        "shown over the plan's prices.",
         "",
         "| region | planner | coverage % | exit distance [m] | duration [s] | energy left [J] "
         "| no-fly violation [m] |",

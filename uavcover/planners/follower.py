@@ -96,6 +96,14 @@ def track_rate(
     return w_path - 2 * zeta * wn * e_psi - wn**2 / speed * e_y
 
 
+TRIM_CHECK_FRACTION = 0.3
+"""``SurveyPlanner._trim_to_budget`` checks the rest of the path against the budget once the
+rest costs less than this fraction of it (by then the overhead estimate has settled)."""
+BUDGET_CHECK_AFTER = 0.1
+"""``SurveyPlanner._overhead`` judges the executor's overhead over the plan's prices once
+this fraction of the plan's budget is flown (before, one turn more or less would swing it)."""
+
+
 class SurveyPlanner:
     """Follows a survey pattern's reference path; a pattern is a subclass
     that lays out the legs (``legs``)."""
@@ -136,6 +144,8 @@ class SurveyPlanner:
         self.path, self.unused = self.plan(area, builder)
         self._flown: list[np.ndarray] = []  # reference paths already left behind
         self._remnants_checked = False  # the end-of-pattern remnant visits were priced
+        self._planned_behind = 0.0  # what the reference paths left behind cost as planned
+        self._trimmed = False  # the rest was trimmed to the measured overhead, once
         self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0
@@ -173,7 +183,8 @@ class SurveyPlanner:
             if len(lx) >= 2:
                 legs.append((lx, ly, key))
         pose = (state.x_m, state.y_m, state.psi_rad)
-        path, unused = self.builder.assemble(legs, pose, spent, self.coverage.uncovered)
+        with b.priced_at(self._overhead(spent)):  # the rest costs what the flight has shown
+            path, unused = self.builder.assemble(legs, pose, spent, self.coverage.uncovered)
         if path.legs == 0:
             self.unused = []
             return False
@@ -187,14 +198,63 @@ class SurveyPlanner:
             return False
         self._remnants_checked = True
         pose = (state.x_m, state.y_m, state.psi_rad)
-        parts, end = self.builder.visit_remnants([], pose, spent, self.coverage.uncovered)
+        b = self.builder.budget
+        with b.priced_at(self._overhead(spent)):
+            parts, end = self.builder.visit_remnants([], pose, spent, self.coverage.uncovered)
         if not parts:
             return False
         self._adopt(self.builder.finish(parts, end, 0, remnants=False), [])
         return True
 
+    def _planned_cost(self, start: int, end: int | None = None) -> float:
+        """What samples ``start`` to ``end`` (default: the last) of the reference path cost
+        as the plan prices them [J or s]."""
+        p, stop = self.path, (len(self.path.x) if end is None else end + 1)
+        return self.builder.budget.cost(p.x[start:stop], p.y[start:stop], p.omega[start:stop])
+
+    def _overhead(self, spent: float) -> float:
+        """What the flight has cost over the plan's prices so far, flown / planned (>= 1; 1
+        until ``BUDGET_CHECK_AFTER`` of the budget is flown): the executor (the 6-DOF's
+        roll-ins and corrections) spends more than the plan's turn-rate model says."""
+        b = self.builder.budget
+        planned = self._planned_behind + self._planned_cost(0, self._i)
+        if planned < BUDGET_CHECK_AFTER * b.limit:
+            return 1.0
+        return max(1.0, spent / planned)
+
+    def _trim_to_budget(self, state: Pose, spent: float) -> None:
+        """Over the last ``TRIM_CHECK_FRACTION`` of the budget, where the overhead the flight
+        has shown over the plan's prices (``_overhead``) has settled: if the rest of the path
+        at that overhead costs more than the mission has left, fly the most of it that still
+        leaves the way home, priced at that overhead (``PatternBuilder._fits``), then home
+        from there. The plan's margin (``planner.energy_margin``) is a guess at the
+        overhead; this is the measured one."""
+        b = self.builder.budget
+        i, end = self._i, self.path.exit_start
+        if self._trimmed or i + 1 >= end:
+            return
+        rest = self._planned_cost(i)
+        if rest > TRIM_CHECK_FRACTION * b.total:
+            return
+        overhead = self._overhead(spent)
+        if rest * overhead <= b.total - spent:
+            return
+        self._trimmed = True
+        p = self.path
+        piece = (p.x[i:end], p.y[i:end], p.psi[i:end], p.omega[i:end])
+        with b.priced_at(overhead):
+            keep = self.builder._fits(spent, *piece, len(piece[0]))
+            keep = max(keep or 1, 1)
+            pose = (float(piece[0][keep - 1]), float(piece[1][keep - 1]), float(piece[2][keep - 1]))
+            path = self.builder.finish(
+                [tuple(a[:keep] for a in piece)], pose, p.legs, remnants=False
+            )
+        self.unused = []
+        self._adopt(path, [])
+
     def _adopt(self, path, unused: list) -> None:
         """Fly ``path`` from here on, keeping what was flown of the current one."""
+        self._planned_behind += self._planned_cost(0, self._i)
         self._flown.append(
             np.column_stack([self.path.x[: self._i + 1], self.path.y[: self._i + 1]])
         )
@@ -205,6 +265,8 @@ class SurveyPlanner:
         to_exit_leg = self._s[max(self.path.exit_start - 1, 0)] - self._s[self._i]
         if to_exit_leg <= 2 * self.lookahead_m:  # still on the last leg, heading along it
             self._extend(state, energy_j, time_s)
+        b = self.builder.budget
+        self._trim_to_budget(state, b.total - energy_j if b.energy else time_s)
         p = self.path
         ex_xy = self.scenario.exit_xy
         self._i, omega = steer(

@@ -14,6 +14,7 @@ follows the path with :mod:`.follower`.
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -158,24 +159,37 @@ class Budget:
         total = scenario.battery.usable_energy_j if self.energy else s.duration_s
         if not self.energy:  # the battery also bounds a time-constrained pattern
             total = min(total, scenario.battery.usable_energy_j / self.power.power_w(1.0))
-        self.limit = total * (1.0 - energy_margin)
+        self.total = total  # what the mission has [J or s]
+        self.limit = total * (1.0 - energy_margin)  # what a plan may spend
+        self.scale = 1.0  # what flying costs over the prices below (``priced_at``)
+
+    @contextmanager
+    def priced_at(self, scale: float):
+        """Price paths at ``scale`` times their model's cost inside the block: a re-plan in
+        flight prices the rest at the overhead the executor has shown over the plan."""
+        before, self.scale = self.scale, float(scale)
+        try:
+            yield self
+        finally:
+            self.scale = before
 
     def per_metre(self) -> tuple[float, float]:
         """What a metre of straight flight and of a turn at the bound cost [J/m or s/m]."""
         if not self.energy:
-            return 1.0 / self.speed, 1.0 / self.speed
+            return self.scale / self.speed, self.scale / self.speed
         level = float(self.power.power_w(1.0))
         turn = float(self.power.power_w(load_factor(self.bound, self.speed)))
-        return level / self.speed, turn / self.speed
+        return self.scale * level / self.speed, self.scale * turn / self.speed
 
     def cost(self, x, y, omega) -> float:
+        """What flying the sampled path (x, y) with turn rates ``omega`` costs [J or s]."""
         ds = np.hypot(np.diff(x), np.diff(y))
         if not self.energy:
-            return float(ds.sum() / self.speed)
+            return self.scale * float(ds.sum() / self.speed)
         # a corner sharper than the bound is flown as a turn at the bound
         w = np.clip(omega[:-1], -self.bound, self.bound)
         p = self.power.power_w(load_factor(w, self.speed))
-        return float(np.sum(p * ds / self.speed))
+        return self.scale * float(np.sum(p * ds / self.speed))
 
 
 class PatternBuilder:
