@@ -33,7 +33,8 @@ def _jobs(name: str, count: int = 10) -> list[list[str]]:
 )
 def test_every_job_gets_hydras_config(experiment, extra):
     register_configs()
-    fast_loader._BASES.clear()
+    bases, _ = fast_loader._memo()
+    bases.clear()
     with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
         hydra_loader = GlobalHydra.instance().config_loader()
         master = compose("config", overrides=[f"experiment={experiment}"], return_hydra_config=True)
@@ -48,4 +49,17 @@ def test_every_job_gets_hydras_config(experiment, extra):
                 continue
             assert OmegaConf.to_container(ours.load_sweep_config(master, job)) == want, job
     # the shortcut was taken: its first job's config was Hydra's for every set of choices
-    assert fast_loader._BASES and all(same for _, same in fast_loader._BASES.values())
+    assert bases and all(same for _, same in bases.values())
+
+
+def test_the_memo_outlives_a_reload_of_the_plugin():
+    """A joblib worker receives Hydra's plugin registry with every job, and the plugin scan
+    that follows loads the plugin's modules again: the memo must not live in them (it was
+    emptied before every job, and each job composed its config twice)."""
+    import importlib
+
+    bases, parsed = fast_loader._memo()
+    bases[("probe",)] = (None, True)
+    reloaded = importlib.reload(fast_loader)
+    assert reloaded._memo()[0] is bases and ("probe",) in bases
+    del bases[("probe",)]

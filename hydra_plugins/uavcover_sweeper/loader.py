@@ -17,6 +17,8 @@ in full. So a job's config is Hydra's, or the loader does not take the shortcut.
 from __future__ import annotations
 
 import copy
+import sys
+import types
 from typing import Any
 
 from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
@@ -24,10 +26,23 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override, OverrideType
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-_BASES: dict[tuple, tuple[DictConfig, bool]] = {}
-"""Per process (each worker keeps its own): the composition of a set of other overrides and
-whether the shortcut reproduced Hydra's config for it."""
-_PARSED: dict[str, Override] = {}
+MEMO = "_uavcover_sweep_memo"
+"""The name in ``sys.modules`` of this process's memo (``_memo``)."""
+
+
+def _memo() -> tuple[dict[tuple, tuple[DictConfig, bool]], dict[str, Override]]:
+    """This process's memo (each worker keeps its own): the composition of each set of other
+    overrides with whether the shortcut reproduced Hydra's config for it, and the parsed
+    overrides. It is kept in a module object of its own in ``sys.modules``, not in this
+    module's globals: a worker of the joblib launcher receives Hydra's plugin registry with
+    every job, and the plugin scan that follows loads this module again, which would empty a
+    memo held here before every job."""
+    memo = sys.modules.get(MEMO)
+    if memo is None:
+        memo = types.ModuleType(MEMO, "uavcover's sweeper: this process's compositions")
+        memo.bases, memo.parsed = {}, {}
+        sys.modules[MEMO] = memo
+    return memo.bases, memo.parsed
 
 
 class SweepConfigLoader(ConfigLoaderImpl):
@@ -49,22 +64,24 @@ class SweepConfigLoader(ConfigLoaderImpl):
             others,
             tuple(o.key_or_group for o in values),
         )
-        if key not in _BASES:
+        bases, _ = _memo()
+        if key not in bases:
             full = super().load_sweep_config(master_config, list(sweep_overrides))
             base = super().load_sweep_config(master_config, list(others))
             quick = self._apply(base, master_config, parsed, values)
             same = OmegaConf.to_container(quick) == OmegaConf.to_container(full)
-            _BASES[key] = (base, same)
+            bases[key] = (base, same)
             return full
-        base, same = _BASES[key]
+        base, same = bases[key]
         if not same:
             return super().load_sweep_config(master_config, list(sweep_overrides))
         return self._apply(base, master_config, parsed, values)
 
     def _parse(self, text: str) -> Override:
-        if text not in _PARSED:
-            (_PARSED[text],) = OverridesParser.create(config_loader=self).parse_overrides([text])
-        return _PARSED[text]
+        _, parsed = _memo()
+        if text not in parsed:
+            (parsed[text],) = OverridesParser.create(config_loader=self).parse_overrides([text])
+        return parsed[text]
 
     def _is_plain(self, o: Override) -> bool:
         """A plain value override of the app's config: ``key=value``, no group, no sweep."""
