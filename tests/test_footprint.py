@@ -87,7 +87,7 @@ def test_gsd_swath_and_trigger_distance_of_a_known_camera():
 
 def test_survey_lanes_are_spaced_by_the_sidelap_and_the_disc_by_the_side_overlap():
     settings = SurveySettings(side_overlap_pct=2.0)
-    assert settings.lane_spacing_m(Disk(50.0)) == settings.spacing_m(50.0) == 98.0
+    assert settings.lane_spacing_m(Disk(50.0)) == 98.0  # 2 r (1 - 2 %)
     cam = compose_scenario(["sensor=camera", "sensor.sidelap_pct=60", "sim.altitude_m=100"])
     assert isinstance(footprint_of(cam.sensor), Rectangle)
     assert settings.lane_spacing_m(footprint_of(cam.sensor)) == pytest.approx(150.0 * 0.4)

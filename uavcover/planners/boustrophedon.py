@@ -18,7 +18,6 @@ import shapely
 from shapely import affinity
 from shapely.geometry.base import BaseGeometry
 
-from ..footprint import footprint_of
 from .base import PlannerSpec
 from .follower import SurveyPlanner
 from .lanes import Layout, Leg, Prices, Tour, covered_m2, fit, lane_cells, layout_cost
@@ -69,7 +68,7 @@ class BoustrophedonPlanner(SurveyPlanner):
     def plan(self, area: BaseGeometry, builder: PatternBuilder):
         """The reference path of the best layout (no legs left for later)."""
         sc = self.scenario
-        footprint = footprint_of(sc.sensor)
+        footprint = self.coverage.footprint
         r = footprint.half_width_m  # a camera's lanes are laid by half its swath
         spacing = self.settings.lane_spacing_m(footprint)
         inset = footprint.lane_inset_m(spacing)
@@ -121,7 +120,7 @@ class BoustrophedonPlanner(SurveyPlanner):
         """The layout refitted until its sampled path (with its routed connections and leg
         home) costs what the budget allows, to within ``FIT_TOLERANCE``."""
         budget = builder.budget
-        region, r = self.coverage.region, footprint_of(self.scenario.sensor).half_width_m
+        region, r = self.coverage.region, self.coverage.footprint.half_width_m
         full = replace(layout, shortened_m=0.0, cut=None, cut_fraction=1.0)
         path = self._sample(layout, builder, entry)
         target = budget.limit

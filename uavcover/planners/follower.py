@@ -130,7 +130,7 @@ class SurveyPlanner:
         self.bound = scenario.omega_bound_rad_s
         airspace = Airspace.build(scenario)
         builder = PatternBuilder(
-            scenario, coverage.region, airspace, own.energy_margin, own.remnants
+            scenario, coverage.region, airspace, coverage.footprint, own.energy_margin, own.remnants
         )
         turn_room = builder.radius_m if self.TURN_ROOM else 0.0
         area = allowed_area(coverage.region, airspace, turn_room, self.FILL_FRACTION)
@@ -149,6 +149,7 @@ class SurveyPlanner:
         self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0
+        self._price()
 
     def plan(self, area: BaseGeometry, builder: PatternBuilder):
         """The reference path and the legs left for later (``PatternBuilder.assemble`` over
@@ -208,9 +209,16 @@ class SurveyPlanner:
 
     def _planned_cost(self, start: int, end: int | None = None) -> float:
         """What samples ``start`` to ``end`` (default: the last) of the reference path cost
-        as the plan prices them [J or s]."""
-        p, stop = self.path, (len(self.path.x) if end is None else end + 1)
-        return self.builder.budget.cost(p.x[start:stop], p.y[start:stop], p.omega[start:stop])
+        as the plan prices them [J or s] (``_priced``: the path's cumulative cost)."""
+        return float(self._priced[-1 if end is None else end] - self._priced[start])
+
+    def _price(self) -> None:
+        """The reference path's cumulative cost at each sample, as the plan prices it: once
+        per path, so the checks each step are lookups."""
+        p = self.path
+        self._priced = np.concatenate(
+            ([0.0], np.cumsum(self.builder.budget.segment_costs(p.x, p.y, p.omega)))
+        )
 
     def _overhead(self, spent: float) -> float:
         """What the flight has cost over the plan's prices so far, flown / planned (>= 1; 1
@@ -226,7 +234,7 @@ class SurveyPlanner:
         """Over the last ``TRIM_CHECK_FRACTION`` of the budget, where the overhead the flight
         has shown over the plan's prices (``_overhead``) has settled: if the rest of the path
         at that overhead costs more than the mission has left, fly the most of it that still
-        leaves the way home, priced at that overhead (``PatternBuilder._fits``), then home
+        leaves the way home, priced at that overhead (``PatternBuilder.fits``), then home
         from there. The plan's margin (``planner.energy_margin``) is a guess at the
         overhead; this is the measured one."""
         b = self.builder.budget
@@ -243,8 +251,8 @@ class SurveyPlanner:
         p = self.path
         piece = (p.x[i:end], p.y[i:end], p.psi[i:end], p.omega[i:end])
         with b.priced_at(overhead):
-            keep = self.builder._fits(spent, *piece, len(piece[0]))
-            keep = max(keep or 1, 1)
+            keep = self.builder.fits(spent, *piece, len(piece[0]))
+            keep = keep or 1
             pose = (float(piece[0][keep - 1]), float(piece[1][keep - 1]), float(piece[2][keep - 1]))
             path = self.builder.finish(
                 [tuple(a[:keep] for a in piece)], pose, p.legs, remnants=False
@@ -259,6 +267,7 @@ class SurveyPlanner:
             np.column_stack([self.path.x[: self._i + 1], self.path.y[: self._i + 1]])
         )
         self.path, self.unused, self._s, self._i = path, unused, path.s, 0
+        self._price()
 
     def decide(self, state: Pose, energy_j: float, time_s: float) -> Decision:
         """The tracking command along the reference path (``steer``)."""

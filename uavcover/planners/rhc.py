@@ -19,7 +19,6 @@ from .. import dubins
 from ..airspace import Airspace
 from ..coverage import CoverageMap, Window
 from ..energy import PowerModel
-from ..footprint import footprint_of
 from ..kinematics import TurnModel, bank_angle, load_factor
 from ..objective import Outcome, area_term, performance_index, priority
 from ..params import HOMING_GUIDANCE_S, Pose, Scenario
@@ -55,7 +54,7 @@ class RecedingHorizonPlanner:
         self.coverage = coverage
         self.step_s = r.tau_s
         self.speed = scenario.vehicle.speed_m_s
-        self.footprint = footprint_of(scenario.sensor)
+        self.footprint = coverage.footprint  # the mission's, built once
         self.radius = self.footprint.reach_m  # the farthest a candidate's footprint sees
         self.tau = r.tau_s
         self.dt = s.dt_s

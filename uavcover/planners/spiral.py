@@ -14,7 +14,6 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from ..footprint import footprint_of
 from .base import PlannerSpec
 from .boustrophedon import sweep_angle
 from .follower import SurveyPlanner
@@ -97,7 +96,7 @@ class SpiralPlanner(SurveyPlanner):
     TURN_ROOM = False
 
     def legs(self, area: BaseGeometry, builder: PatternBuilder) -> list:
-        footprint = footprint_of(self.scenario.sensor)
+        footprint = self.coverage.footprint
         r = footprint.half_width_m  # a camera's rings are laid by half its swath
         spacing = self.settings.lane_spacing_m(footprint)
         rings = spiral_legs(area, r, builder.radius_m, spacing)

@@ -25,7 +25,7 @@ from shapely.geometry.base import BaseGeometry
 from .. import dubins
 from ..airspace import Airspace
 from ..energy import PowerModel
-from ..footprint import footprint_of
+from ..footprint import Footprint
 from ..kinematics import load_factor
 from ..params import ParameterError, Scenario, finite, optional_finite
 
@@ -80,10 +80,6 @@ class SurveySettings:
     def shortest_step_s(self) -> float:
         """Every step is ``guidance_s`` [s]."""
         return self.guidance_s
-
-    def spacing_m(self, radius_m: float) -> float:
-        """Distance between neighbouring lanes or rings for a footprint of radius r [m]."""
-        return 2.0 * radius_m * (1.0 - self.side_overlap_pct / 100.0)
 
     def lane_spacing_m(self, footprint) -> float:
         """Distance between neighbouring lanes or rings for the scenario's footprint [m]: a
@@ -181,15 +177,20 @@ class Budget:
         turn = float(self.power.power_w(load_factor(self.bound, self.speed)))
         return self.scale * level / self.speed, self.scale * turn / self.speed
 
-    def cost(self, x, y, omega) -> float:
-        """What flying the sampled path (x, y) with turn rates ``omega`` costs [J or s]."""
+    def segment_costs(self, x, y, omega) -> np.ndarray:
+        """What flying each segment of the sampled path (x, y) with turn rates ``omega``
+        costs [J or s]."""
         ds = np.hypot(np.diff(x), np.diff(y))
         if not self.energy:
-            return self.scale * float(ds.sum() / self.speed)
+            return self.scale * ds / self.speed
         # a corner sharper than the bound is flown as a turn at the bound
         w = np.clip(omega[:-1], -self.bound, self.bound)
         p = self.power.power_w(load_factor(w, self.speed))
-        return self.scale * float(np.sum(p * ds / self.speed))
+        return self.scale * p * ds / self.speed
+
+    def cost(self, x, y, omega) -> float:
+        """What flying the sampled path (x, y) with turn rates ``omega`` costs [J or s]."""
+        return float(np.sum(self.segment_costs(x, y, omega)))
 
 
 class PatternBuilder:
@@ -201,12 +202,13 @@ class PatternBuilder:
         scenario: Scenario,
         region: BaseGeometry,
         airspace: Airspace,
-        energy_margin: float = 0.03,
-        remnants: bool = False,
+        footprint: Footprint,
+        energy_margin: float = SurveySettings.energy_margin,
+        remnants: bool = SurveySettings.remnants,
     ) -> None:
         self.scenario = scenario
         self.remnants = remnants
-        self.footprint = footprint_of(scenario.sensor)
+        self.footprint = footprint
         self.speed = scenario.vehicle.speed_m_s
         self.radius_m = self.speed / scenario.omega_bound_rad_s  # tightest allowed turn
         self.region = region
@@ -323,7 +325,7 @@ class PatternBuilder:
             lp = headings(lx, ly)
             lw = polyline_omega(lx, ly, lp, self.speed)
             c_cost = self.budget.cost(conn[0], conn[1], conn[3])
-            full = self._fits(spent + c_cost, lx, ly, lp, lw, len(lx))
+            full = self.fits(spent + c_cost, lx, ly, lp, lw, len(lx))
             if full is None:  # too far to start and still get home: try the others
                 remaining.pop(idx)
                 continue
@@ -453,7 +455,7 @@ class PatternBuilder:
                     best = (i, conn, (fx, fy, key))
         return best
 
-    def _fits(self, spent, lx, ly, lp, lw, n) -> int | None:
+    def fits(self, spent, lx, ly, lp, lw, n) -> int | None:
         """The most samples of a leg that still leave the exit leg within the budget."""
 
         def ok(k: int) -> bool:
