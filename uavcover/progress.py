@@ -25,14 +25,23 @@ def _tty() -> bool:
 class SweepProgress:
     """Follows a sweep's rows from the launching process while the workers fly.
 
-    ``rows`` returns every row so far (the sweep's ``rows.jsonl``); a thread polls it and
-    advances the bar (or prints a line) per new row.
+    ``rows_since(offset)`` returns the rows appended to the sweep's ``rows.jsonl`` after byte
+    ``offset`` and the offset after them (``SweepState.rows_since``): a thread polls it and
+    advances the bar (or prints a line) per new row, reading only what is new (a sweep of
+    thousands of runs would otherwise re-read its whole table four times a second).
     """
 
-    def __init__(self, name: str, total: int, rows: Callable[[], list[dict]], poll_s=0.25):
-        self.name, self.total, self.rows, self.poll_s = name, total, rows, poll_s
+    def __init__(
+        self,
+        name: str,
+        total: int,
+        rows_since: Callable[[int], tuple[list[dict], int]],
+        poll_s=0.25,
+    ):
+        self.name, self.total, self.rows_since, self.poll_s = name, total, rows_since, poll_s
         self.started = time.time()
         self.seen = 0
+        self.offset = 0
         self.failed = 0
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
@@ -59,9 +68,9 @@ class SweepProgress:
             self.update()
 
     def update(self) -> None:
-        rows = self.rows()
-        first, self.seen = self.seen, max(self.seen, len(rows))
-        for done, row in enumerate(rows[first:], start=first + 1):
+        rows, self.offset = self.rows_since(self.offset)
+        first, self.seen = self.seen, self.seen + len(rows)
+        for done, row in enumerate(rows, start=first + 1):
             self.failed += row.get("status") != "ok"
             if self.bar is not None:
                 self.bar.set_postfix(failed=self.failed, refresh=False)

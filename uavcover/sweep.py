@@ -64,6 +64,18 @@ def summary_row(summary: dict) -> dict:
     return row
 
 
+def _wind_columns(c: dict) -> dict:
+    """The wind settings of a raw config as the summary names them (``Wind.summary``)."""
+    w = c.get("wind") or {"kind": "calm"}
+    out = {"wind": w.get("kind")}
+    if w.get("kind") != "calm":
+        out.update(wind_speed_m_s=w.get("speed_m_s"), wind_from_deg=w.get("from_deg"))
+    if w.get("kind") == "dryden":
+        out.update(wind_intensity=w.get("intensity"), wind_seed=w.get("seed"))
+    out["wind_aware"] = c["planner"].get("wind_aware")
+    return out
+
+
 def config_columns(cfg: DictConfig, scenario=None) -> dict:
     """The columns of a good row that come from the config (the formulation, region, tau,
     speed, camera radius, budgets, entry and exit), for a run that has no summary. From the
@@ -103,6 +115,7 @@ def config_columns(cfg: DictConfig, scenario=None) -> dict:
         "entry_y_m": c["mission"]["entry"]["y_m"],
         "exit_x_m": c["mission"]["exit"]["x_m"],
         "exit_y_m": c["mission"]["exit"]["y_m"],
+        **_wind_columns(c),
     }
     if scenario is not None:
         sc, st = scenario, scenario.settings
@@ -211,6 +224,24 @@ class SweepState:
 
     def rows(self) -> list[dict]:
         return _read_lines(self.rows_path)
+
+    def rows_since(self, offset: int) -> tuple[list[dict], int]:
+        """The rows appended after byte ``offset`` (whole lines only: one being written waits
+        for the next call) and the offset after them."""
+        try:
+            with open(self.rows_path, "rb") as f:
+                f.seek(offset)
+                data = f.read()
+        except FileNotFoundError:
+            return [], offset
+        end = data.rfind(b"\n") + 1
+        out = []
+        for line in data[:end].splitlines():
+            try:
+                out.append(json.loads(line))
+            except ValueError:  # not a row (never written whole)
+                pass
+        return out, offset + end
 
     def started(self) -> list[dict]:
         return _read_lines(self.started_path)

@@ -90,7 +90,7 @@ class UavcoverSweeper(BasicSweeper):
             OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
             state = sw.SweepState(sweep_dir)
             state.start({"experiment": experiment, "swept": swept, "jobs": len(jobs)})
-            with SweepProgress(experiment, len(jobs), state.rows):
+            with SweepProgress(experiment, len(jobs), state.rows_since):
                 order = self.launch_all(jobs, extra, state, swept, experiment)
             frame, table = sw.finish(
                 state,
