@@ -11,6 +11,7 @@ defaults:
   - power: maneuver
   - sim: sixdof
   - sensor: disk
+  - wind: calm
   - planner: rhc
   - _self_
   - experiment: null  # a sweep of conf/experiment/, e.g. uavcover -m experiment=fig12

@@ -23,11 +23,22 @@ EXPERIMENTS = {
     "airframe_power": 4,
     "baselines": 6,
     "fields": 3,
+    "wind": 2,
+    "wind_safety": 3,
 }
 """Distinct runs per tau of each experiment (with ``NARROWER``'s overrides)."""
 NARROWER = {
     "baselines": ["region=paper_square,field_no_fly"],
     "fields": ["region=de_rye_strip"],
+    "wind": [
+        "region=paper_square",
+        "planner=rhc",
+        "wind.speed_m_s=4",
+        "wind.from_deg=90",
+        "wind.intensity=moderate",
+        "wind.seed=0",
+    ],
+    "wind_safety": ["region=paper_square", "wind.from_deg=270"],
 }
 """Overrides that keep an experiment's test short: two of the four baselines regions, one of
 the 13 fields (3 planners x 13 fields = 39 jobs in the full sweep)."""

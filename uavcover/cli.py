@@ -313,7 +313,7 @@ def _plot(result: MissionResult, summary: dict, frame, path: Path) -> None:
         f"{sc_name(result)}: {how}, {summary['constraint']} constraint, {summary['power']} "
         f"power, {summary['sim']}\ncoverage {summary['coverage_pct']:.1f} %, exit distance "
         f"{summary['exit_distance_m']:.0f} m, {summary['duration_s']:.0f} s "
-        f"({summary['end_reason']})"
+        f"({summary['end_reason']}){_wind_words(summary)}"
     )
     plot_mission(
         frame,
@@ -326,7 +326,19 @@ def _plot(result: MissionResult, summary: dict, frame, path: Path) -> None:
         planned=summary["sim"] != "kinematic",
         no_fly=build_no_fly(result.scenario),
         reference=result.reference_xy,
+        wind_ne_m_s=result.scenario.wind.mean_ne_m_s,
     )
+
+
+def _wind_words(summary: dict) -> str:
+    """The wind for mission.png's title ('' in calm air)."""
+    kind = summary.get("wind", "calm")
+    if kind == "calm":
+        return ""
+    words = f", wind {summary['wind_speed_m_s']:g} m/s from {summary['wind_from_deg']:g} deg"
+    if kind == "dryden":
+        words += f" + {summary['wind_intensity']} turbulence (seed {summary['wind_seed']})"
+    return words + ("" if summary.get("wind_aware") else ", planned as calm")
 
 
 def _relative(path: Path) -> str:

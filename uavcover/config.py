@@ -28,6 +28,7 @@ from .params import (
     Scenario,
     Sensor,
     Vehicle,
+    Wind,
     finite,
     optional_finite,
 )
@@ -109,6 +110,29 @@ class SensorConf:
     image_height_px: int = Camera.image_height_px
     frontlap_pct: float = Camera.frontlap_pct
     sidelap_pct: float = Camera.sidelap_pct
+
+
+@dataclass
+class WindConf:
+    """The ``wind`` group (``wind.py``): calm air (the paper's, the default), a steady wind,
+    or a steady wind with Dryden turbulence (MIL-F-8785C) at ``sim.altitude_m``; both
+    simulators fly it. Each option reads its own keys and ignores the others'.
+
+    Attributes
+    ----------
+    kind : [choice] calm, steady or dryden; the group's option.
+    speed_m_s : [m/s] mean wind speed; below the airspeed vehicle.speed_m_s (steady, dryden).
+    from_deg : [deg] where the wind blows from, clockwise from north (270 = a westerly,
+        blowing east) (steady, dryden).
+    intensity : [choice] light, moderate or severe turbulence (W20 of 15, 30, 45 kt) (dryden).
+    seed : [-] seed of the turbulence's realisation: same seed, same gusts (dryden).
+    """
+
+    kind: str = MISSING
+    speed_m_s: float = 0.0
+    from_deg: float = 0.0
+    intensity: str = "light"
+    seed: int = 0
 
 
 @dataclass
@@ -270,6 +294,8 @@ class PlannerConf:
         (0.02 = 2 %).
     remnants : [-] after the pattern, a survey spends what its budget holds beyond the way
         home flying over the largest uncovered remnants (true) or goes home (false).
+    wind_aware : [-] the planner predicts, prices and lays out its flight in the mean wind
+        (true), or plans as if the air were calm (false; the wind still blows); every planner.
     """
 
     kind: str = MISSING
@@ -279,6 +305,7 @@ class PlannerConf:
     guidance_s: float = _S.guidance_s
     energy_margin: float = _S.energy_margin
     remnants: bool = _S.remnants
+    wind_aware: bool = _P.wind_aware
 
 
 @dataclass
@@ -385,6 +412,7 @@ class UavcoverConf:
     no_fly: str = ""
     vehicle: VehicleConf = field(default_factory=VehicleConf)
     sensor: SensorConf = field(default_factory=SensorConf)
+    wind: WindConf = field(default_factory=WindConf)
     battery: BatteryConf = field(default_factory=BatteryConf)
     mission: MissionConf = field(default_factory=MissionConf)
     turn_rates: TurnRatesConf = field(default_factory=TurnRatesConf)
@@ -425,7 +453,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         flat_cost=_finite(cost["flat_cost"], "cost.flat_cost"),
     )
     kind = c["planner"]["kind"]
-    node = {k: v for k, v in c["planner"].items() if k != "kind"}
+    node = {k: v for k, v in c["planner"].items() if k not in ("kind", "wind_aware")}
     settings = PlannerSettings(
         dt_s=_finite(c["dt_s"], "dt_s"),
         range_bound_rad_s=None if bound is None else _finite(bound, "turn_rates.bound_rad_s"),
@@ -436,6 +464,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         rhc=rhc,
         planner=kind,
         options=registry.settings_from_conf(kind, node),
+        wind_aware=_flag(c["planner"].get("wind_aware", _P.wind_aware), "planner.wind_aware"),
     )
     area = load_area(str(c["region"]), str(c.get("no_fly") or ""))
     m = c["mission"]
@@ -463,11 +492,13 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
                 "from the budget)"
             )
         max_steps = int(max_steps)
+    wind = _wind(c["wind"], c["sim"]["altitude_m"])
     frame = area.frame
     name = region_label(str(c["region"]))
     return Scenario(
         vehicle=vehicle,
         sensor=sensor,
+        wind=wind,
         battery=battery,
         settings=settings,
         region_wkt=area.region.wkt,
@@ -498,6 +529,30 @@ def _sensor(node: dict, altitude_m) -> Sensor | Camera:
             values[k] = whole_number(values[k], f"sensor.{k}", 1)
         return Camera(**values, altitude_m=_finite(altitude_m, "sim.altitude_m"))
     raise ParameterError(f"sensor={kind!r}: must be one of camera, disk")
+
+
+def _wind(node: dict, altitude_m) -> Wind:
+    """The ``wind`` group's option as a ``Wind`` (calm ignores the other keys)."""
+    kind = node.get("kind")
+    if kind == "calm":
+        return Wind()
+    if kind not in ("steady", "dryden"):
+        raise ParameterError(f"wind={kind!r}: must be one of calm, dryden, steady")
+    return Wind(
+        kind=kind,
+        speed_m_s=_finite(node["speed_m_s"], "wind.speed_m_s"),
+        from_deg=_finite(node["from_deg"], "wind.from_deg"),
+        intensity=str(node["intensity"]),
+        seed=whole_number(node["seed"], "wind.seed", 0),
+        altitude_m=_finite(altitude_m, "sim.altitude_m"),
+    )
+
+
+def _flag(value, key: str) -> bool:
+    """A yes/no key: true or false only."""
+    if isinstance(value, bool):
+        return value
+    raise ParameterError(f"{key}={value!r}: must be true or false")
 
 
 def whole_number(value, key: str, least: int) -> int:

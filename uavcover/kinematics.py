@@ -8,7 +8,7 @@ psi = yaw, which is the same equation, so states pass between the two unchanged.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -63,11 +63,21 @@ class TurnModel:
     commanded one's at that rate, speeding up and slowing down at ``roll_accel_rad_s2``, and
     the turn rate follows it, g tan(phi) / v: the reference the 6-DOF's autopilots can fly (a
     bank cannot jump), which the planner then predicts too.
+
+    With a wind (``wind_ne_m_s``, a steady one) the turn is flown through the air mass, which
+    drifts with the wind: the heading through the air turns at omega as above and the ground
+    position moves at air velocity + wind (a circle becomes a trochoid). Poses stay on the
+    ground: the heading handed in and out is the course over the ground (``wind.py``).
     """
 
     speed_m_s: float
     roll_rate_rad_s: float | None = None
     roll_accel_rad_s2: float = math.inf
+    wind_ne_m_s: tuple[float, float] = (0.0, 0.0)
+
+    def in_wind(self, wind_ne_m_s: tuple[float, float]) -> TurnModel:
+        """The same vehicle flying in the steady wind ``wind_ne_m_s`` (north, east) [m/s]."""
+        return replace(self, wind_ne_m_s=(float(wind_ne_m_s[0]), float(wind_ne_m_s[1])))
 
     def roll_time_s(self, phi0_rad: float, phi1_rad: float) -> float:
         """Time to roll from bank phi0 to phi1 [s] (0 without a roll rate)."""
@@ -122,6 +132,10 @@ class TurnModel:
         each interval. The roll is flown by ``rollpath.roll_path`` (compiled: the planner
         predicts thousands of candidates a mission, each a few dozen samples).
         """
+        if self.wind_ne_m_s != (0.0, 0.0):
+            return self._propagate_in_wind(
+                x_m, y_m, psi_rad, omega_rad_s, dt_s, steps, omega0_rad_s
+            )
         omega0 = omega_rad_s if omega0_rad_s is None else omega0_rad_s
         if self.roll_rate_rad_s is None or omega0 == omega_rad_s:
             x, y, psi = propagate(x_m, y_m, psi_rad, omega_rad_s, self.speed_m_s, dt_s, steps)
@@ -142,3 +156,16 @@ class TurnModel:
             G_M_S2,
             ROLL_SUBSTEPS,
         )
+
+    def _propagate_in_wind(self, x_m, y_m, course_rad, omega_rad_s, dt_s, steps, omega0_rad_s):
+        """:meth:`propagate` through an air mass drifting with the wind: the calm flight from
+        the heading that holds ``course_rad`` (the crab), the drift added, courses out."""
+        from .wind import air_heading, ground_course
+
+        wind = self.wind_ne_m_s
+        heading = air_heading(self.speed_m_s, wind, course_rad)
+        calm = replace(self, wind_ne_m_s=(0.0, 0.0))
+        x, y, psi, w = calm.propagate(x_m, y_m, heading, omega_rad_s, dt_s, steps, omega0_rad_s)
+        t = dt_s * np.arange(1, steps + 1)
+        course = ground_course(self.speed_m_s, wind, psi)
+        return x + wind[0] * t, y + wind[1] * t, course, w

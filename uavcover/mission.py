@@ -21,44 +21,83 @@ from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
 from .planners import StepPlanner, make_planner
 from .result import MissionResult, StepRecord
+from .wind import WindField, air_heading
 
 
 class Executor(Protocol):
     """Flies a commanded turn rate: the 3-DOF model here, the 6-DOF aircraft in ``sixdof``."""
 
-    def start(self, x_m: float, y_m: float, psi_rad: float) -> None: ...
+    def start(self, x_m: float, y_m: float, psi_rad: float, wind: WindField | None = None) -> None:
+        """Place the vehicle at (x, y) on course psi, in ``wind`` (None: calm air)."""
+        ...
 
     def fly(self, omega_rad_s: float, tau_s: float, dt_s: float) -> dict[str, np.ndarray]:
-        """Samples at t = dt, ..., tau with at least t_s, x_m, y_m, psi_rad, load_factor."""
+        """Samples at t = dt, ..., tau with at least t_s, x_m, y_m, psi_rad (the course over
+        the ground), load_factor, ground_speed_m_s, wind_n_m_s and wind_e_m_s."""
         ...
 
 
 class KinematicExecutor:
     """Flies the planner's own 3-DOF model exactly as the planner predicts it (``sim=kinematic``):
-    eqs. (5h)-(5i), with the turn model's roll-in if it has one (by default it has none)."""
+    eqs. (5h)-(5i), with the turn model's roll-in if it has one (by default it has none).
+
+    In wind the heading of eqs. (5h)-(5i) is the heading through the air and the position
+    moves at air velocity + wind, the wind at each sample (gusts included): x_n = x_(n-1) +
+    (v cos psi_n + w_N(t_n)) dt, likewise for y; the pose handed back holds the course over
+    the ground.
+    """
 
     def __init__(self, speed_m_s: float, turn_model: TurnModel | None = None) -> None:
         self.speed_m_s = speed_m_s
         self.turn_model = turn_model if turn_model is not None else TurnModel(speed_m_s)
         self.pose = Pose(0.0, 0.0, 0.0)
+        self.wind = WindField()
+        self.heading_rad = 0.0  # through the air
+        self.time_s = 0.0
 
-    def start(self, x_m: float, y_m: float, psi_rad: float) -> None:
+    def start(self, x_m: float, y_m: float, psi_rad: float, wind: WindField | None = None) -> None:
         self.pose = Pose(x_m, y_m, psi_rad)
+        self.wind = wind if wind is not None else WindField()
+        self.time_s = 0.0
+        self.heading_rad = psi_rad
+        if not self.wind.calm:
+            w0 = self.wind.at(np.zeros(1))[0]
+            self.heading_rad = air_heading(self.speed_m_s, (w0[0], w0[1]), psi_rad)
 
     def fly(self, omega_rad_s: float, tau_s: float, dt_s: float) -> dict[str, np.ndarray]:
         steps = int(round(tau_s / dt_s))
         p = self.pose
-        x, y, psi, w = self.turn_model.propagate(
-            p.x_m, p.y_m, p.psi_rad, omega_rad_s, dt_s, steps, p.omega_rad_s
-        )
+        t = dt_s * np.arange(1, steps + 1)
+        if self.wind.calm:
+            x, y, psi, w = self.turn_model.propagate(
+                p.x_m, p.y_m, p.psi_rad, omega_rad_s, dt_s, steps, p.omega_rad_s
+            )
+            heading, gs, wind = psi, np.full(steps, float(self.speed_m_s)), np.zeros((steps, 3))
+        else:
+            ax, ay, heading, w = self.turn_model.propagate(
+                0.0, 0.0, self.heading_rad, omega_rad_s, dt_s, steps, p.omega_rad_s
+            )
+            wind = self.wind.at(self.time_s + t)
+            x = p.x_m + ax + np.cumsum(wind[:, 0]) * dt_s
+            y = p.y_m + ay + np.cumsum(wind[:, 1]) * dt_s
+            gn = self.speed_m_s * np.cos(heading) + wind[:, 0]
+            ge = self.speed_m_s * np.sin(heading) + wind[:, 1]
+            c, s = np.cos(heading), np.sin(heading)
+            psi = heading + np.arctan2(-s * gn + c * ge, c * gn + s * ge)
+            gs = np.hypot(gn, ge)
         self.pose = Pose(float(x[-1]), float(y[-1]), float(psi[-1]), float(w[-1]))
+        self.heading_rad = float(heading[-1])
+        self.time_s += steps * dt_s
         return {
-            "t_s": dt_s * np.arange(1, steps + 1),
+            "t_s": t,
             "x_m": x,
             "y_m": y,
             "psi_rad": psi,
             "load_factor": np.asarray(load_factor(w, self.speed_m_s), dtype=float),
             "omega_ref_rad_s": w,
+            "ground_speed_m_s": gs,
+            "wind_n_m_s": wind[:, 0],
+            "wind_e_m_s": wind[:, 1],
         }
 
 
@@ -86,8 +125,12 @@ def run_mission(
     planner = planner or make_planner(scenario, coverage, executor.turn_model)
     power = PowerModel.build(scenario.vehicle, scenario.battery, s.power_mode, s.power_law)
     airspace = Airspace.build(scenario)
+    wind = WindField.build(scenario.wind, scenario.vehicle.speed_m_s, scenario.wind.altitude_m)
     e = scenario.entry
-    executor.start(e.x_m, e.y_m, e.psi_rad)
+    if wind.calm:  # an executor written for calm air need not know of wind
+        executor.start(e.x_m, e.y_m, e.psi_rad)
+    else:
+        executor.start(e.x_m, e.y_m, e.psi_rad, wind)
     r = footprint.reach_m  # the window round a step holds all its footprint sees
 
     state, energy, t = e, scenario.battery.usable_energy_j, 0.0

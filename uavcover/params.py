@@ -212,6 +212,70 @@ class Camera:
         return int(math.floor(distance_m / self.trigger_distance_m + 1e-9)) + 1
 
 
+WIND_KINDS = ("calm", "steady", "dryden")
+TURBULENCE_INTENSITIES = ("light", "moderate", "severe")
+
+
+@dataclass(frozen=True)
+class Wind:
+    """The air mass the mission flies in (``wind=``): calm (the paper's), a steady wind, or a
+    steady wind with Dryden turbulence (MIL-F-8785C, ``dryden.py``) at the mission altitude.
+
+    Attributes
+    ----------
+    kind : "calm", "steady" or "dryden".
+    speed_m_s : mean wind speed [m/s] (steady, dryden).
+    from_deg : where the wind blows from, clockwise from north (meteorological: 270 is a
+        westerly, blowing towards the east) [deg].
+    intensity : the turbulence's "light", "moderate" or "severe" (dryden).
+    seed : seed of the turbulence's realisation (dryden): same seed, same gusts.
+    altitude_m : the altitude the turbulence's scales and intensities are taken at [m]
+        (``sim.altitude_m``).
+    """
+
+    kind: str = "calm"
+    speed_m_s: float = 0.0
+    from_deg: float = 0.0
+    intensity: str = "light"
+    seed: int = 0
+    altitude_m: float = 121.92
+
+    def __post_init__(self) -> None:
+        _choice(self.kind, "wind", WIND_KINDS)
+        _require(
+            math.isfinite(self.speed_m_s) and self.speed_m_s >= 0,
+            "wind.speed_m_s",
+            ">= 0 [m/s]",
+            self.speed_m_s,
+        )
+        _require(
+            math.isfinite(self.from_deg), "wind.from_deg", "a finite angle [deg]", self.from_deg
+        )
+        _choice(self.intensity, "wind.intensity", TURBULENCE_INTENSITIES)
+
+    @property
+    def calm(self) -> bool:
+        """No wind at all: the mission is the paper's, bit for bit."""
+        return self.kind == "calm" or (self.kind == "steady" and self.speed_m_s == 0.0)
+
+    @property
+    def mean_ne_m_s(self) -> tuple[float, float]:
+        """The mean wind's velocity (north, east) [m/s]: towards from_deg + 180 (0 when calm)."""
+        if self.kind == "calm" or self.speed_m_s == 0.0:
+            return (0.0, 0.0)
+        towards = math.radians(self.from_deg) + math.pi
+        return (self.speed_m_s * math.cos(towards), self.speed_m_s * math.sin(towards))
+
+    def summary(self) -> dict:
+        """The wind settings for summary.json (the turbulence's only with dryden)."""
+        out = {"wind": self.kind}
+        if self.kind != "calm":
+            out.update(wind_speed_m_s=self.speed_m_s, wind_from_deg=self.from_deg)
+        if self.kind == "dryden":
+            out.update(wind_intensity=self.intensity, wind_seed=self.seed)
+        return out
+
+
 @dataclass(frozen=True)
 class Battery:
     """Battery of Table 1: what it stores and how much of it the motor delivers.
@@ -368,6 +432,8 @@ class PlannerSettings:
     options : the chosen planner's own settings (its ``planner.*`` keys, e.g.
         ``planners.survey.SurveySettings``), or None for a planner that has none (``rhc``),
         which then steps every tau.
+    wind_aware : whether the planner predicts, prices and lays out its flight in the mean
+        wind (``planner.wind_aware``) or as in calm air; nothing changes in calm air.
     """
 
     dt_s: float = 0.1
@@ -379,6 +445,7 @@ class PlannerSettings:
     rhc: RhcSettings = field(default_factory=RhcSettings)
     planner: str = "rhc"
     options: Any = None
+    wind_aware: bool = True
 
     def __post_init__(self) -> None:
         tau = self.rhc.tau_s
@@ -461,6 +528,7 @@ class Scenario:
     max_steps: int | None = None  # None: derived from the budget (``step_limit``)
     scenario_index: int = 0  # 0: the mission as configured; k >= 1: entry drawn (scenarios.py)
     scenario_seed: int = 0
+    wind: Wind = field(default_factory=Wind)
 
     def __post_init__(self) -> None:
         _require(
@@ -477,6 +545,7 @@ class Scenario:
                 self.max_steps >= 1, "mission.max_steps", ">= 1, or null (derived)", self.max_steps
             )
         self._check_budget()
+        self._check_wind()
         omax = self.vehicle.omega_max_rad_s
         s = self.settings
         r = s.rhc
@@ -579,6 +648,38 @@ class Scenario:
             f"level-flight endurance of {end:.1f} s at {power:.2f} W; allowed: <= {end:.1f} [s] "
             "(or a larger battery.capacity_mah)"
         )
+
+    @property
+    def planning_wind_ne_m_s(self) -> tuple[float, float]:
+        """The wind the planner plans in (north, east) [m/s]: the mean wind when it is
+        wind-aware (``planner.wind_aware``), else none."""
+        return self.wind.mean_ne_m_s if self.settings.wind_aware else (0.0, 0.0)
+
+    def _check_wind(self) -> None:
+        """Before take-off: the mission cannot be flown in a mean wind as fast as the aircraft
+        (it could never make headway upwind), nor when the budget cannot pay for the straight
+        flight from the entry to the exit at the ground speed the wind leaves along it."""
+        if self.wind.calm:
+            return
+        v, w = self.vehicle.speed_m_s, self.wind.speed_m_s
+        if w >= v:
+            raise ParameterError(
+                f"wind.speed_m_s={w:g}: the wind is as fast as the aircraft (vehicle.speed_m_s="
+                f"{v:g} m/s), which could not make headway against it; allowed: < {v:g} [m/s]"
+            )
+        dx, dy = self.exit_xy[0] - self.entry.x_m, self.exit_xy[1] - self.entry.y_m
+        wn, we = self.wind.mean_ne_m_s
+        across = (-wn * dy + we * dx) / max(math.hypot(dx, dy), 1e-9)
+        along = (wn * dx + we * dy) / max(math.hypot(dx, dy), 1e-9)
+        ground = along + math.sqrt(v * v - across * across)
+        need = math.hypot(dx, dy) / ground
+        if need > self.budget_s:
+            raise ParameterError(
+                f"wind.speed_m_s={w:g}: from wind.from_deg={self.wind.from_deg:g} the straight "
+                f"flight from the entry to the exit takes {need:.0f} s at {ground:.1f} m/s over "
+                f"the ground, longer than the budget's {self.budget_s:.0f} s; allowed: a "
+                "lighter wind (or a larger battery.capacity_mah)"
+            )
 
     @property
     def omega_bound_rad_s(self) -> float:

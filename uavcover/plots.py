@@ -94,6 +94,7 @@ def mission_figure(
     planned: bool = False,
     no_fly: BaseGeometry | None = None,
     reference: np.ndarray | None = None,
+    wind_ne_m_s: tuple[float, float] = (0.0, 0.0),
 ) -> Figure:
     """mission.png's figure, north up: the path over the region (a), covered vs uncovered
     area (b).
@@ -134,6 +135,27 @@ def mission_figure(
     ax_path.plot(
         east, north, color="tab:blue", lw=1.0, label="flown (6-DOF)" if planned else "flown"
     )
+    if wind_ne_m_s != (0.0, 0.0):  # where the wind blows, in the path panel's corner
+        e, n = wind_ne_m_s[1], wind_ne_m_s[0]
+        size = float(np.hypot(e, n))
+        de, dn, (ce, cn) = 0.06 * e / size, 0.06 * n / size, (0.1, 0.86)
+        ax_path.annotate(
+            "",
+            xy=(ce + de, cn + dn),
+            xytext=(ce - de, cn - dn),
+            xycoords="axes fraction",
+            arrowprops={"arrowstyle": "-|>", "color": "tab:green", "lw": 2.0},
+        )
+        ax_path.text(
+            ce,
+            0.96,
+            f"wind {size:.1f} m/s",
+            transform=ax_path.transAxes,
+            fontsize=8,
+            color="tab:green",
+            ha="center",
+            va="top",
+        )
     ax_path.set_title("(a) path, north up")
     ax_path.legend(loc="upper right", fontsize=8)
     add_geometry(ax_cov, covered, facecolor="tab:blue", alpha=0.35, edgecolor="none")
@@ -160,11 +182,13 @@ def plot_mission(
     planned: bool = False,
     no_fly: BaseGeometry | None = None,
     reference: np.ndarray | None = None,
+    wind_ne_m_s: tuple[float, float] = (0.0, 0.0),
 ) -> None:
     """Write mission.png (:func:`mission_figure`, 110 dpi): north up for every region, WKT
-    ones included, since the exports place every local frame with x = north."""
+    ones included, since the exports place every local frame with x = north; in a wind an
+    arrow shows where it blows."""
     fig = mission_figure(
-        frame, region, covered, uncovered, exit_xy, title, planned, no_fly, reference
+        frame, region, covered, uncovered, exit_xy, title, planned, no_fly, reference, wind_ne_m_s
     )
     fig.savefig(path, dpi=110)
 

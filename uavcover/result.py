@@ -174,6 +174,8 @@ class MissionResult:
             "scenario_seed": sc.scenario_seed,
             "planner": st.planner,
             "wall_time_s": self.wall_time_s,
+            **sc.wind.summary(),
+            "wind_aware": st.wind_aware,
         }
         if "x_plan_m" in tr and flown > 0:
             # Fig. 11's readings A (the paper's), B and C: docs/reproduction.md, tracking.py

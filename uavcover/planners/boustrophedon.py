@@ -72,24 +72,28 @@ class BoustrophedonPlanner(SurveyPlanner):
         r = footprint.half_width_m  # a camera's lanes are laid by half its swath
         spacing = self.settings.lane_spacing_m(footprint)
         inset = footprint.lane_inset_m(spacing)
-        straight, turning = builder.budget.per_metre()
-        prices = Prices(straight, turning, builder.radius_m)
         e = sc.entry
         entry = (e.x_m, e.y_m, e.psi_rad)
         airspace = builder.airspace
         region = self.coverage.region
         limit = builder.budget.limit
 
-        def estimate(layout: Layout) -> float:
-            return layout_cost(layout, entry, sc.exit_xy, prices, airspace)
+        def prices_at(deg: float) -> Prices:
+            # lanes along deg flown both ways: in a wind (wind-aware) their price depends on it
+            straight, turning = builder.budget.per_metre(math.radians(deg))
+            return Prices(straight, turning, builder.radius_m)
+
+        def estimate_at(deg: float):
+            prices = prices_at(deg)
+            return lambda layout: layout_cost(layout, entry, sc.exit_xy, prices, airspace)
 
         def layout_at(deg: float, limit: float) -> tuple[float, Layout] | None:
             cells = lane_cells(area, math.radians(deg), r, spacing, self.settings.min_lane_m, inset)
             if not cells:
                 return None
-            order, options = Tour(cells, entry, sc.exit_xy, prices, airspace).best()
+            order, options = Tour(cells, entry, sc.exit_xy, prices_at(deg), airspace).best()
             full = Layout([cells[i] for i in order], options)
-            chosen = fit(full, limit, estimate, region, r)
+            chosen = fit(full, limit, estimate_at(deg), region, r)
             return covered_m2(chosen.legs(), r, region), chosen
 
         if self.settings.sweep_angle_deg is not None:
@@ -106,7 +110,7 @@ class BoustrophedonPlanner(SurveyPlanner):
         ranked = sorted(options, reverse=True)[:FINALISTS]
         best = None
         for _, deg in ranked:  # the finalists sampled and fitted to the budget for real
-            path, layout = self._fitted(tried[deg][1], builder, entry, estimate)
+            path, layout = self._fitted(tried[deg][1], builder, entry, estimate_at(deg))
             seen = _path_coverage(path, r, region)
             if best is None or seen > best[0] + 1e-6:
                 best = (seen, deg, path, layout)

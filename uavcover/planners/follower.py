@@ -119,6 +119,8 @@ class SurveyPlanner:
         self, scenario: Scenario, coverage: CoverageMap, turn_model: TurnModel | None = None
     ) -> None:
         self.turn = turn_model if turn_model is not None else TurnModel(scenario.vehicle.speed_m_s)
+        if scenario.planning_wind_ne_m_s != (0.0, 0.0):  # predicted through the drifting air
+            self.turn = self.turn.in_wind(scenario.planning_wind_ne_m_s)
         s = scenario.settings
         own: SurveySettings = s.options  # checked by registry.make_planner
         self.settings = own

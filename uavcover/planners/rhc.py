@@ -22,6 +22,7 @@ from ..energy import PowerModel
 from ..kinematics import TurnModel, bank_angle, load_factor
 from ..objective import Outcome, area_term, performance_index, priority
 from ..params import HOMING_GUIDANCE_S, Pose, Scenario
+from ..wind import ground_speed
 from .base import Decision, PlannerSpec
 from .follower import steer
 from .homeward import round_corners, way_home
@@ -51,6 +52,10 @@ class RecedingHorizonPlanner:
         self.scenario = scenario
         self.settings = r
         self.turn = turn_model if turn_model is not None else TurnModel(scenario.vehicle.speed_m_s)
+        self.wind = scenario.planning_wind_ne_m_s  # (0, 0) in calm air or when unaware
+        self.wind_m_s = math.hypot(*self.wind)
+        if self.wind_m_s > 0.0:  # candidates predicted through the drifting air mass
+            self.turn = self.turn.in_wind(self.wind)
         self.coverage = coverage
         self.step_s = r.tau_s
         self.speed = scenario.vehicle.speed_m_s
@@ -65,7 +70,7 @@ class RecedingHorizonPlanner:
         self.cost = performance_index(area_term(r.decision, r.min_new_area_m2, r.flat_cost))
         self.bound = scenario.omega_bound_rad_s
         self.rates = scenario.candidate_rates_rad_s
-        self.reach_m = 1.2 * self.speed * self.tau + self.radius
+        self.reach_m = 1.2 * (self.speed + self.wind_m_s) * self.tau + self.radius
         self.dubins_reserve = r.exit_reserve == "dubins"
         # the tightest turns the candidates fly, left and right: +-bound, or the discrete
         # set's largest rates of either sign (no escape circle if it has none)
@@ -195,8 +200,29 @@ class RecedingHorizonPlanner:
                 reach = path.length_m + rest
             if rest > 0.0:  # the route's corners after its first node, rounded at the bound
                 arc += self.way_home.corner_arcs_m(first, self.turn_m)
+            if self.wind_m_s > 0.0:
+                return (
+                    reach,
+                    self.time_home_s(reach - rest - arc, dx, dy, rest, arc, roll),
+                    (arc / self.speed + roll),
+                )
             return reach, reach / self.speed + roll, arc / self.speed + roll
+        if self.wind_m_s > 0.0:
+            return distance, self.time_home_s(math.hypot(dx, dy), dx, dy, rest, 0.0, 0.0), 0.0
         return distance, distance / self.speed, 0.0
+
+    def time_home_s(
+        self, straight_m: float, dx: float, dy: float, rest_m: float, arc_m: float, roll_s: float
+    ) -> float:
+        """How long the way home takes in the mean wind [s] (wind-aware): the straight to the
+        first node at the ground speed along it; the turn (``arc_m`` and the roll) at the
+        airspeed, and the wind's drift over that time made good on the straight; the rest of
+        the route at the slowest ground speed there is, straight into the wind (never short,
+        whichever way the route turns)."""
+        turn_s = arc_m / self.speed + roll_s
+        along = float(ground_speed(self.speed, self.wind, math.atan2(dy, dx)))
+        slowest = self.speed - self.wind_m_s
+        return turn_s + (straight_m + self.wind_m_s * turn_s) / along + rest_m / slowest
 
     def reserve_j(self, t_exit_s: float, t_turn_s: float) -> float:
         """The energy reserve of eq. (13) [J]: P_required t_exit; with the heading-aware
@@ -245,7 +271,8 @@ class RecedingHorizonPlanner:
         for rate in self.escape_rates:
             radius = self.speed * self.dt / (2.0 * math.sin(0.5 * abs(rate) * self.dt))
             roll = self.turn.roll_time_s(phi, float(bank_angle(rate, self.speed)))
-            reach = max(reach, 2.0 * radius + self.speed * roll)
+            drift = self.wind_m_s * (2.0 * math.pi / abs(rate) + roll)  # the air mass moves
+            reach = max(reach, 2.0 * radius + self.speed * roll + drift)
         return reach
 
     def circle_intrusion_m(

@@ -28,6 +28,7 @@ from ..energy import PowerModel
 from ..footprint import Footprint
 from ..kinematics import load_factor
 from ..params import ParameterError, Scenario, finite, optional_finite
+from ..wind import ground_speed, path_time_s
 
 
 @dataclass(frozen=True)
@@ -158,6 +159,7 @@ class Budget:
         self.total = total  # what the mission has [J or s]
         self.limit = total * (1.0 - energy_margin)  # what a plan may spend
         self.scale = 1.0  # what flying costs over the prices below (``priced_at``)
+        self.wind = scenario.planning_wind_ne_m_s  # (0, 0) in calm air or when unaware
 
     @contextmanager
     def priced_at(self, scale: float):
@@ -169,24 +171,48 @@ class Budget:
         finally:
             self.scale = before
 
-    def per_metre(self) -> tuple[float, float]:
-        """What a metre of straight flight and of a turn at the bound cost [J/m or s/m]."""
+    def per_metre(self, lanes_rad: float | None = None) -> tuple[float, float]:
+        """What a metre of straight flight and of a turn at the bound cost [J/m or s/m].
+
+        In a wind (wind-aware) a metre takes 1 / ground speed: the straight price is the
+        mean of flying it both ways along ``lanes_rad`` (lanes are flown back and forth), or
+        over every direction without one; a turn's over every direction."""
+        if self.wind == (0.0, 0.0):
+            if not self.energy:
+                return self.scale / self.speed, self.scale / self.speed
+            level = float(self.power.power_w(1.0))
+            turn = float(self.power.power_w(load_factor(self.bound, self.speed)))
+            return self.scale * level / self.speed, self.scale * turn / self.speed
+        every = np.linspace(0.0, 2.0 * np.pi, 72, endpoint=False)
+        around = float(np.mean(1.0 / ground_speed(self.speed, self.wind, every)))
+        straight = around
+        if lanes_rad is not None:
+            both = ground_speed(self.speed, self.wind, np.array([lanes_rad, lanes_rad + np.pi]))
+            straight = float(np.mean(1.0 / both))
+        per_s = (straight, around)
         if not self.energy:
-            return self.scale / self.speed, self.scale / self.speed
+            return self.scale * per_s[0], self.scale * per_s[1]
         level = float(self.power.power_w(1.0))
         turn = float(self.power.power_w(load_factor(self.bound, self.speed)))
-        return self.scale * level / self.speed, self.scale * turn / self.speed
+        return self.scale * level * per_s[0], self.scale * turn * per_s[1]
 
     def segment_costs(self, x, y, omega) -> np.ndarray:
         """What flying each segment of the sampled path (x, y) with turn rates ``omega``
-        costs [J or s]."""
-        ds = np.hypot(np.diff(x), np.diff(y))
+        costs [J or s]: its time (length over the airspeed; in a wind, wind-aware, over the
+        ground speed along it, ``wind.path_time_s``) at the power of its turn."""
+        if self.wind == (0.0, 0.0):
+            ds = np.hypot(np.diff(x), np.diff(y))
+            if not self.energy:
+                return self.scale * ds / self.speed
+            # a corner sharper than the bound is flown as a turn at the bound
+            w = np.clip(omega[:-1], -self.bound, self.bound)
+            p = self.power.power_w(load_factor(w, self.speed))
+            return self.scale * p * ds / self.speed
+        t = path_time_s(np.asarray(x), np.asarray(y), self.speed, self.wind)
         if not self.energy:
-            return self.scale * ds / self.speed
-        # a corner sharper than the bound is flown as a turn at the bound
+            return self.scale * t
         w = np.clip(omega[:-1], -self.bound, self.bound)
-        p = self.power.power_w(load_factor(w, self.speed))
-        return self.scale * p * ds / self.speed
+        return self.scale * self.power.power_w(load_factor(w, self.speed)) * t
 
     def cost(self, x, y, omega) -> float:
         """What flying the sampled path (x, y) with turn rates ``omega`` costs [J or s]."""
@@ -210,7 +236,10 @@ class PatternBuilder:
         self.remnants = remnants
         self.footprint = footprint
         self.speed = scenario.vehicle.speed_m_s
-        self.radius_m = self.speed / scenario.omega_bound_rad_s  # tightest allowed turn
+        # the tightest turn over the ground: at the bound, or in a wind (wind-aware) the one
+        # the bound still flies downwind, where the ground speed is highest
+        wind = math.hypot(*scenario.planning_wind_ne_m_s)
+        self.radius_m = (self.speed + wind) / scenario.omega_bound_rad_s
         self.region = region
         self.airspace = airspace
         self.budget = Budget(scenario, energy_margin)

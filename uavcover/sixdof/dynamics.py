@@ -75,7 +75,38 @@ _V_MIN_M_S = 1e-3  # below this airspeed the aerodynamic terms are set to zero
 
 @njit(cache=True)
 def _derivatives_into(x, u, prm, out):
-    """Write dx/dt for state ``x`` and controls ``u`` (parameter array ``prm``) into ``out``."""
+    """Write dx/dt for state ``x`` and controls ``u`` (parameter array ``prm``) into ``out``,
+    in calm air."""
+    _derivatives_wind_into(x, u, prm, 0.0, 0.0, 0.0, out)
+
+
+@njit(cache=True)
+def _body_wind(x, wn, we, wd):
+    """The wind (north, east, down) [m/s] in body axes: the NED-to-body rotation of ``x``."""
+    sphi = math.sin(x[X_PHI])
+    cphi = math.cos(x[X_PHI])
+    sth = math.sin(x[X_THETA])
+    cth = math.cos(x[X_THETA])
+    spsi = math.sin(x[X_PSI])
+    cpsi = math.cos(x[X_PSI])
+    bx = cth * cpsi * wn + cth * spsi * we - sth * wd
+    by = (sphi * sth * cpsi - cphi * spsi) * wn + (sphi * sth * spsi + cphi * cpsi) * we
+    by += sphi * cth * wd
+    bz = (cphi * sth * cpsi + sphi * spsi) * wn + (cphi * sth * spsi - sphi * cpsi) * we
+    bz += cphi * cth * wd
+    return bx, by, bz
+
+
+@njit(cache=True)
+def _derivatives_wind_into(x, u, prm, wn, we, wd, out):
+    """Write dx/dt into ``out`` in a wind (north, east, down) [m/s].
+
+    The state's body velocity is the inertial one (over the ground); the aerodynamics see the
+    velocity through the air, the inertial less the wind in body axes. Its rate, for the
+    alpha-dot derivative, is the inertial rate plus the body's rotation against the wind
+    (omega x wind_body: a steady wind is fixed on the ground, not in the body); the gusts'
+    own rate is left out of alpha-dot. With no wind every term is the calm one exactly.
+    """
     phi = x[X_PHI]
     theta = x[X_THETA]
     psi = x[X_PSI]
@@ -122,15 +153,27 @@ def _derivatives_into(x, u, prm, out):
     fx = prm[P_THRUST_ON] * u[U_THR] * prm[P_T_MAX]
     fy = 0.0
     fz = 0.0
-    vt = math.sqrt(ub * ub + vb * vb + wb * wb)
+    ua = ub
+    va = vb
+    wa = wb
+    bx = 0.0
+    by = 0.0
+    bz = 0.0
+    windy = wn != 0.0 or we != 0.0 or wd != 0.0
+    if windy:
+        bx, by, bz = _body_wind(x, wn, we, wd)
+        ua = ub - bx
+        va = vb - by
+        wa = wb - bz
+    vt = math.sqrt(ua * ua + va * va + wa * wa)
     aero = prm[P_AERO_ON] > 0.5 and vt > _V_MIN_M_S
     alpha = 0.0
     beta = 0.0
     qbar_s = 0.0
     half_v = 1.0
     if aero:
-        alpha = math.atan2(wb, ub)
-        beta = math.asin(vb / vt)
+        alpha = math.atan2(wa, ua)
+        beta = math.asin(va / vt)
         qbar_s = 0.5 * isa_density(-x[X_D]) * vt * vt * prm[P_S]
         half_v = 0.5 / vt
         c_hat = prm[P_C] * half_v
@@ -159,8 +202,13 @@ def _derivatives_into(x, u, prm, out):
     if aero:
         sa = math.sin(alpha)
         ca = math.cos(alpha)
-        uw2 = ub * ub + wb * wb
-        alphadot = (ub * wdot - wb * udot) / uw2 if uw2 > 0.0 else 0.0
+        uadot = udot
+        wadot = wdot
+        if windy:
+            uadot += q * bz - r * by
+            wadot += p * by - q * bx
+        uw2 = ua * ua + wa * wa
+        alphadot = (ua * wadot - wa * uadot) / uw2 if uw2 > 0.0 else 0.0
         c_hat = prm[P_C] * half_v
         b_hat = prm[P_B] * half_v
         cm = (
@@ -238,6 +286,28 @@ def _rk4_step_into(x, u, prm, dt, k1, k2, k3, k4, tmp):
 
 
 @njit(cache=True)
+def _rk4_step_wind_into(x, u, prm, dt, w0, w1, k1, k2, k3, k4, tmp):
+    """:func:`_rk4_step_into` in a wind that moves linearly from ``w0`` to ``w1`` (NED [m/s],
+    3 each) over the step: the stages see it at their own times."""
+    n = x.shape[0]
+    mn = 0.5 * (w0[0] + w1[0])
+    me = 0.5 * (w0[1] + w1[1])
+    md = 0.5 * (w0[2] + w1[2])
+    _derivatives_wind_into(x, u, prm, w0[0], w0[1], w0[2], k1)
+    for i in range(n):
+        tmp[i] = x[i] + 0.5 * dt * k1[i]
+    _derivatives_wind_into(tmp, u, prm, mn, me, md, k2)
+    for i in range(n):
+        tmp[i] = x[i] + 0.5 * dt * k2[i]
+    _derivatives_wind_into(tmp, u, prm, mn, me, md, k3)
+    for i in range(n):
+        tmp[i] = x[i] + dt * k3[i]
+    _derivatives_wind_into(tmp, u, prm, w1[0], w1[1], w1[2], k4)
+    for i in range(n):
+        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True)
 def _simulate(x0, u, prm, dt, n_steps):
     """Open-loop RK4 flight with controls frozen; returns the (n_steps + 1, 12) trajectory."""
     traj = np.empty((n_steps + 1, 12))
@@ -257,9 +327,20 @@ def _simulate(x0, u, prm, dt, n_steps):
 @njit(cache=True)
 def _air_data(x, u, prm):
     """(airspeed [m/s], alpha [rad], beta [rad], load factor lift / weight [-]) at ``x``, ``u``."""
+    return _air_data_wind(x, u, prm, 0.0, 0.0, 0.0)
+
+
+@njit(cache=True)
+def _air_data_wind(x, u, prm, wn, we, wd):
+    """:func:`_air_data` in a wind (north, east, down) [m/s]: from the velocity through the air."""
     ub = x[X_U]
     vb = x[X_V]
     wb = x[X_W]
+    if wn != 0.0 or we != 0.0 or wd != 0.0:
+        bx, by, bz = _body_wind(x, wn, we, wd)
+        ub -= bx
+        vb -= by
+        wb -= bz
     vt = math.sqrt(ub * ub + vb * vb + wb * wb)
     if vt <= _V_MIN_M_S:
         return vt, 0.0, 0.0, 0.0

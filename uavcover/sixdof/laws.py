@@ -61,7 +61,21 @@ from .design import (
     I_PSI,
     I_V,
 )
-from .dynamics import X_D, X_E, X_N, X_P, X_PHI, X_PSI, X_Q, X_R, X_THETA, X_U, X_V, X_W, _air_data
+from .dynamics import (
+    X_D,
+    X_E,
+    X_N,
+    X_P,
+    X_PHI,
+    X_PSI,
+    X_Q,
+    X_R,
+    X_THETA,
+    X_U,
+    X_V,
+    X_W,
+    _air_data_wind,
+)
 from .trim import T_DA, T_DE, T_DR, T_OMEGA, T_PHI, T_THETA, T_THR
 
 
@@ -283,14 +297,15 @@ def heading_hold(x, course, vt, beta, px, py, psi_ref, w_ref, integ, gk, table, 
 
 
 @njit(cache=True)
-def altitude_hold(x, vt, act_de, integ, gk, table, prm, dt):
+def altitude_hold(x, vt, alpha, act_de, integ, gk, table, prm, dt):
     """Altitude hold (Sec. 4.1): elevator command.
 
     PID on the altitude error (the D term is the vertical speed) commands the pitch, about the
     steady turn's pitch at the actual bank; pitch attitude and turn-compensated pitch rate
     feedback drive the elevator.  The pull is limited: the pitch command never asks for more
     angle of attack than gives the load factor G_N_LIMIT (an alpha limiter), and the altitude
-    integrator holds while it is limited.
+    integrator holds while it is limited. ``vt`` and ``alpha`` are the air data (through the
+    air), the vertical speed the inertial one.
     """
     g = prm[P_G]
     phi = x[X_PHI]
@@ -306,7 +321,6 @@ def altitude_hold(x, vt, act_de, integ, gk, table, prm, dt):
     dth = gk[G_THETA_DEV_MAX]
     # Pull limit: the angle of attack whose lift gives the load factor G_N_LIMIT at this
     # airspeed bounds the pitch command above the flight path (theta - gamma = alpha cos(phi)).
-    alpha = math.atan2(x[X_W], x[X_U])
     qbar_s = 0.5 * isa_density(h) * vt * vt * prm[P_S]
     cl_lim = gk[G_N_LIMIT] * prm[P_MASS] * g / qbar_s
     alpha_lim = (cl_lim - prm[P_CL0] - prm[P_CLDE] * act_de) / prm[P_CLA]
@@ -363,16 +377,18 @@ def velocity_hold(vt, phi, integ, gk, table, dt):
 
 
 @njit(cache=True)
-def autopilot_step(x, act, integ, gk, table, px, py, psi_ref, w_ref, prm, dt):
+def autopilot_step(x, act, integ, gk, table, px, py, psi_ref, w_ref, prm, dt, wn, we, wd):
     """Run the three autopilots once against the reference (position, course, turn rate) and
     slew the actuators ``act = [de, da, dr, throttle]`` in place.  Returns (airspeed, alpha,
-    beta, load factor) at the step's start."""
-    vt, alpha, beta, n_lift = _air_data(x, act, prm)
+    beta, load factor) at the step's start, in the wind (north, east, down) [m/s] there:
+    the air data come from the velocity through the air, the course and the cross-track error
+    from the inertial velocity and position, so the heading hold crabs into a crosswind."""
+    vt, alpha, beta, n_lift = _air_data_wind(x, act, prm, wn, we, wd)
     course = _course(x)
     da_c, dr_c = heading_hold(
         x, course, vt, beta, px, py, psi_ref, w_ref, integ, gk, table, prm, dt
     )
-    de_c = altitude_hold(x, vt, act[0], integ, gk, table, prm, dt)
+    de_c = altitude_hold(x, vt, alpha, act[0], integ, gk, table, prm, dt)
     thr_c = velocity_hold(vt, x[X_PHI], integ, gk, table, dt)
     de_max = prm[P_DE_MAX]
     da_max = prm[P_DA_MAX]

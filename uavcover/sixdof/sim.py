@@ -16,9 +16,24 @@ import numpy as np
 from numba import njit
 
 from ..kinematics import TurnModel
+from ..wind import WindField, air_heading
 from .airframe import P_T_MAX, P_THRUST_ON, NavionAirframe
 from .design import G_PHI_MAX, N_INTEG, bank_limit, design_autopilot, gains_array
-from .dynamics import X_D, X_E, X_N, X_PHI, X_PSI, X_THETA, _air_data, _rk4_step_into
+from .dynamics import (
+    X_D,
+    X_E,
+    X_N,
+    X_PHI,
+    X_PSI,
+    X_THETA,
+    X_U,
+    X_V,
+    X_W,
+    _air_data_wind,
+    _body_wind,
+    _rk4_step_into,
+    _rk4_step_wind_into,
+)
 from .laws import _course, autopilot_step, reference_at
 from .spec import DesignSpec
 from .trim import TrimPoint, trim_level, turn_trim_table
@@ -41,18 +56,50 @@ OUTPUT_KEYS = (
     "load_factor_peak",
     "bank_peak_rad",
     "alpha_peak_rad",
+    "ground_speed_m_s",
+    "wind_n_m_s",
+    "wind_e_m_s",
 )
 
 
 @njit(cache=True)
-def _fly_kernel(x, act, integ, prm, gk, table, ref_x, ref_y, ref_psi, ref_w, ref_dt, n_sub, dt):
+def _ground_velocity(x):
+    """The horizontal inertial velocity (north, east) [m/s] of state ``x``."""
+    sphi = math.sin(x[X_PHI])
+    cphi = math.cos(x[X_PHI])
+    sth = math.sin(x[X_THETA])
+    cth = math.cos(x[X_THETA])
+    spsi = math.sin(x[X_PSI])
+    cpsi = math.cos(x[X_PSI])
+    ub = x[X_U]
+    vb = x[X_V]
+    wb = x[X_W]
+    vn = (
+        ub * cth * cpsi
+        + vb * (sphi * sth * cpsi - cphi * spsi)
+        + wb * (cphi * sth * cpsi + sphi * spsi)
+    )
+    ve = (
+        ub * cth * spsi
+        + vb * (sphi * sth * spsi + cphi * cpsi)
+        + wb * (cphi * sth * spsi - sphi * cpsi)
+    )
+    return vn, ve
+
+
+@njit(cache=True)
+def _fly_kernel(
+    x, act, integ, prm, gk, table, ref_x, ref_y, ref_psi, ref_w, ref_dt, n_sub, dt, wind, windy
+):
     """Closed-loop flight along a reference: one sample every ``n_sub`` RK4 steps of ``dt`` [s].
 
     The reference (:func:`~.laws.reference_at`) has one chord per sample.  The autopilots run
     at every integration step (sample-and-hold controls over the step).  ``x``, ``act`` and
-    ``integ`` are advanced in place.  Returns the samples, one column per key of
-    :data:`OUTPUT_KEYS`; the ``*_peak`` columns are the largest values over the integration
-    steps since the previous sample.
+    ``integ`` are advanced in place.  ``wind`` holds the wind (north, east, down) [m/s] at
+    every integration step's start and the last one's end (``n_out n_sub + 1`` rows), linear
+    over each step; ``windy`` false is calm air (the wind is then never read).  Returns the
+    samples, one column per key of :data:`OUTPUT_KEYS`; the ``*_peak`` columns are the largest
+    values over the integration steps since the previous sample.
     """
     n_out = ref_psi.shape[0]
     out = np.empty((n_out, len(OUTPUT_KEYS)))
@@ -62,22 +109,39 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref_x, ref_y, ref_psi, ref_w, ref
     k4 = np.empty(12)
     tmp = np.empty(12)
     step = 0
+    wn = 0.0
+    we = 0.0
+    wd = 0.0
     for i in range(n_out):
         n_peak = 0.0
         bank_peak = 0.0
         alpha_peak = -10.0
         for _ in range(n_sub):
             px, py, psi_r, w_r = reference_at(step * dt, ref_dt, ref_x, ref_y, ref_psi, ref_w)
+            if windy:
+                wn = wind[step, 0]
+                we = wind[step, 1]
+                wd = wind[step, 2]
             _vt, alpha, _beta, n_lift = autopilot_step(
-                x, act, integ, gk, table, px, py, psi_r, w_r, prm, dt
+                x, act, integ, gk, table, px, py, psi_r, w_r, prm, dt, wn, we, wd
             )
-            _rk4_step_into(x, act, prm, dt, k1, k2, k3, k4, tmp)
+            if windy:
+                _rk4_step_wind_into(
+                    x, act, prm, dt, wind[step], wind[step + 1], k1, k2, k3, k4, tmp
+                )
+            else:
+                _rk4_step_into(x, act, prm, dt, k1, k2, k3, k4, tmp)
             step += 1
             n_peak = max(n_peak, n_lift)
             bank_peak = max(bank_peak, abs(x[X_PHI]))
             alpha_peak = max(alpha_peak, alpha)
         # Outputs at the sample instant, with the controls now applied.
-        vt, alpha, beta, n_lift = _air_data(x, act, prm)
+        if windy:
+            wn = wind[step, 0]
+            we = wind[step, 1]
+            wd = wind[step, 2]
+        vt, alpha, beta, n_lift = _air_data_wind(x, act, prm, wn, we, wd)
+        vn, ve = _ground_velocity(x)
         out[i, 0] = step * dt
         out[i, 1] = x[X_N]
         out[i, 2] = x[X_E]
@@ -94,6 +158,9 @@ def _fly_kernel(x, act, integ, prm, gk, table, ref_x, ref_y, ref_psi, ref_w, ref
         out[i, 13] = max(n_peak, n_lift)
         out[i, 14] = max(bank_peak, abs(x[X_PHI]))
         out[i, 15] = max(alpha_peak, alpha)
+        out[i, 16] = math.sqrt(vn * vn + ve * ve)
+        out[i, 17] = wn
+        out[i, 18] = we
     return out
 
 
@@ -175,16 +242,29 @@ class SixDofAircraft:
         self._integ = np.zeros(N_INTEG)
         self._omega_ref = 0.0
         self._started = False
+        self.wind = WindField()
+        """The air mass flown through (``start``); calm by default."""
         self.time_s = 0.0
         """Simulated time since :meth:`start` [s]."""
 
-    def start(self, x_m: float, y_m: float, psi_rad: float) -> None:
-        """Place the aircraft trimmed straight-and-level at (x, y), heading psi, mission speed
-        and altitude; actuators at trim, integrators zeroed, reference wings level."""
+    def start(self, x_m: float, y_m: float, psi_rad: float, wind: WindField | None = None) -> None:
+        """Place the aircraft trimmed straight-and-level at (x, y), on course psi over the
+        ground, mission airspeed and altitude; actuators at trim, integrators zeroed,
+        reference wings level. In ``wind`` (None: calm air) it is trimmed through the air
+        mass, crabbed into the wind so that its course is psi, and the wind's velocity is
+        added to its inertial one."""
+        self.wind = wind if wind is not None else WindField()
         self._x = self.trim.state.copy()
         self._x[X_N] = x_m
         self._x[X_E] = y_m
         self._x[X_PSI] = psi_rad
+        if not self.wind.calm:
+            w0 = self.wind.at(np.zeros(1))[0]
+            self._x[X_PSI] = air_heading(self.speed_m_s, (w0[0], w0[1]), psi_rad)
+            bx, by, bz = _body_wind(self._x, w0[0], w0[1], w0[2])
+            self._x[X_U] += bx
+            self._x[X_V] += by
+            self._x[X_W] += bz
         self._act = self.trim.controls.copy()
         self._integ = np.zeros(N_INTEG)
         self._omega_ref = 0.0
@@ -204,8 +284,14 @@ class SixDofAircraft:
         ``theta_rad``, ``airspeed_m_s``, ``load_factor`` (lift / weight), ``beta_rad``,
         ``yaw_rad`` (Euler yaw, unwrapped), ``alpha_rad`` (angle of attack), ``thrust_n``
         (propeller thrust [N]), ``load_factor_peak``, ``bank_peak_rad`` (largest |bank|) and
-        ``alpha_peak_rad`` (largest over the integration steps since the previous sample), and
-        ``omega_ref_rad_s`` (the reference's turn rate over the sample).
+        ``alpha_peak_rad`` (largest over the integration steps since the previous sample),
+        ``ground_speed_m_s`` (horizontal, over the ground), ``wind_n_m_s`` and ``wind_e_m_s``
+        (the wind there), and ``omega_ref_rad_s`` (the reference's turn rate over the sample).
+        ``airspeed_m_s``, ``alpha_rad`` and ``beta_rad`` are through the air.
+
+        In wind the reference is the turn through the air mass drifting with the mean wind
+        (``TurnModel.in_wind``) from the current course: what the autopilots can fly at
+        their airspeed. The gusts are what they reject.
 
         Raises ``ValueError`` if ``dt_s`` is not a multiple of ``dt_int_s`` (within 1e-9),
         if ``tau_s`` or ``dt_s`` is not positive, or if :meth:`start` was not called.
@@ -223,9 +309,16 @@ class SixDofAircraft:
             raise ValueError(f"tau_s = {tau_s} is shorter than dt_s = {dt_s}")
 
         x0, y0, course0 = float(self._x[X_N]), float(self._x[X_E]), float(_course(self._x))
-        rx, ry, rpsi, rw = self.turn_model.propagate(
+        windy = not self.wind.calm
+        turn = self.turn_model.in_wind(self.wind.mean_ne_m_s) if windy else self.turn_model
+        rx, ry, rpsi, rw = turn.propagate(
             x0, y0, course0, float(omega_rad_s), dt_s, n_out, self._omega_ref
         )
+        n_int = n_out * n_sub
+        if windy:
+            wind = self.wind.at(self.time_s + self.dt_int_s * np.arange(n_int + 1))
+        else:
+            wind = np.zeros((1, 3))
         out = _fly_kernel(
             self._x,
             self._act,
@@ -240,6 +333,8 @@ class SixDofAircraft:
             float(dt_s),
             n_sub,
             self.dt_int_s,
+            wind,
+            windy,
         )
         res = {key: out[:, i].copy() for i, key in enumerate(OUTPUT_KEYS)}
         res["omega_ref_rad_s"] = rw

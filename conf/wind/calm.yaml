@@ -1,0 +1,2 @@
+# Calm air, the paper's setting: every result is as without a wind group.
+kind: calm
