@@ -148,6 +148,11 @@ class SurveyPlanner:
         self._remnants_checked = False  # the end-of-pattern remnant visits were priced
         self._planned_behind = 0.0  # what the reference paths left behind cost as planned
         self._trimmed = False  # the rest was trimmed to the measured overhead, once
+        # in a wind (wind-aware) the overhead keeps moving with the gusts: trim again as
+        # often as the rest stops fitting
+        self._retrims = scenario.planning_wind_ne_m_s != (0.0, 0.0) or (
+            s.wind_aware and scenario.wind.kind == "dryden"
+        )
         self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0
@@ -241,7 +246,7 @@ class SurveyPlanner:
         overhead; this is the measured one."""
         b = self.builder.budget
         i, end = self._i, self.path.exit_start
-        if self._trimmed or i + 1 >= end:
+        if (self._trimmed and not self._retrims) or i + 1 >= end:
             return
         rest = self._planned_cost(i)
         if rest > TRIM_CHECK_FRACTION * b.total:

@@ -41,6 +41,11 @@ keeps none): what the follower's tracking of the path home (``lay_out_home``) an
 price."""
 
 
+OVERHEAD_AFTER = 0.1
+"""In a wind, rhc scales its reserve by the measured overhead once this fraction of the
+battery is drawn (the surveys' ``follower.BUDGET_CHECK_AFTER``, for the same reason)."""
+
+
 class RecedingHorizonPlanner:
     """One receding-horizon step, ``decide(state, ...) -> Decision`` (eqs. 4-15)."""
 
@@ -92,6 +97,15 @@ class RecedingHorizonPlanner:
         self.homing = False  # a decision has turned home: the mission ends at the exit
         self.path_home: RefPath | None = None  # exit_reserve=dubins: the path flown home
         self._i = 0  # the follower's sample on it
+        # in a wind (wind-aware) the reserve is scaled by what the flight has drawn over the
+        # steps' predicted energy (gusts and crabbing cost more than the mean-wind model)
+        self.measures_overhead = self.wind_m_s > 0.0 or (
+            scenario.settings.wind_aware and scenario.wind.kind == "dryden"
+        )
+        self.overhead = 1.0
+        self._drawn_j = 0.0  # energy drawn over the steps so far [J]
+        self._predicted_j = 0.0  # what the chosen candidates predicted for them [J]
+        self._last: tuple[float, float] | None = None  # (energy at the decision, predicted)
 
     def reference_xy(self) -> None:
         """No path laid out in advance (the path home is laid out only when it turns home):
@@ -126,6 +140,8 @@ class RecedingHorizonPlanner:
         if energy:
             power_w = float(self.power.power_w(load_factor(omega, self.speed)))
             remaining, reserve = energy_j - power_w * self.tau, self.reserve_j(t_exit, t_turn)
+            if self.overhead > 1.0:
+                reserve *= self.overhead
         else:
             power_w = 0.0
             remaining = self.scenario.settings.duration_s - (time_s + self.tau)
@@ -299,8 +315,27 @@ class RecedingHorizonPlanner:
         once the path home is laid out (``exit_reserve=dubins``), the follower's command."""
         if self.path_home is not None:
             return self.follow_home(state, energy_j)
+        if self.measures_overhead:
+            self._measure(energy_j)
         window = self.coverage.window(state.x_m, state.y_m, self.reach_m)
-        return self.decide_in(state, energy_j, time_s, window, self.coverage.uncovered_centroid())
+        decision = self.decide_in(
+            state, energy_j, time_s, window, self.coverage.uncovered_centroid()
+        )
+        if self.measures_overhead:
+            power = self.power.power_w(load_factor(decision.omega_rad_s, self.speed))
+            self._last = (energy_j, float(power) * self.tau)
+        return decision
+
+    def _measure(self, energy_j: float) -> None:
+        """Update ``overhead``, drawn over predicted energy of the steps flown (>= 1; 1 until
+        ``OVERHEAD_AFTER`` of the battery is drawn, when one gust would swing it)."""
+        if self._last is None:
+            return
+        before, predicted = self._last
+        self._drawn_j += before - energy_j
+        self._predicted_j += predicted
+        if self._drawn_j >= OVERHEAD_AFTER * self.scenario.battery.usable_energy_j:
+            self.overhead = max(1.0, self._drawn_j / self._predicted_j)
 
     def decide_in(
         self,
