@@ -40,11 +40,15 @@ TRACKING_RULE = (
 log = logging.getLogger("report")
 
 
-def load(results: Path, name: str) -> pd.DataFrame:
+def load(results: Path, name: str, ok_only: bool = True) -> pd.DataFrame:
+    """The ok rows of ``<results>/<name>.csv`` (failed ones logged and left out), or every
+    row with ``ok_only=False``; an empty frame when the file is missing."""
     path = results / f"{name}.csv"
     if not path.exists():
         return pd.DataFrame()
     frame = pd.read_csv(path)
+    if not ok_only:
+        return frame
     bad = frame[frame["status"] != "ok"]
     if len(bad):
         log.warning("%s: %d failed runs left out", name, len(bad))
@@ -342,6 +346,7 @@ def build(results: Path, figures: Path = REPO / "figures") -> tuple[str, list[Cl
 
     out += baselines_section(load(results, "baselines"))
     out += fields_section(load(results, "fields"))
+    out += wind_section(load(results, "wind"), load(results, "wind_safety", ok_only=False))
     out += reserve_section(load(results, "exit_reserve"))
     out += airframe_section(load(results, "airframe_power"))
     out += envelope_section(results)
@@ -719,6 +724,330 @@ def fields_section(frame: pd.DataFrame) -> list[str]:
         "",
     ]
     return out
+
+
+WIND_CONDITION = ["region", "wind_speed_m_s", "wind_from_deg", "wind_intensity", "wind_seed"]
+"""What makes two runs of the wind experiment comparable: same region, mean wind, direction,
+turbulence intensity and seed (the same gusts)."""
+
+
+def _wind_helpers():
+    """figures.wind's shared readers (figures/ is a folder of scripts, not a package)."""
+    if str(REPO) not in sys.path:
+        sys.path.insert(0, str(REPO))
+    from figures import wind
+
+    return wind
+
+
+def _pct(share: float) -> str:
+    return "-" if pd.isna(share) else f"{100.0 * share:.1f} %"
+
+
+def _listed(values, spec: str = "{:g}") -> str:
+    return ", ".join(spec.format(v) for v in values)
+
+
+def paired_wind(frame: pd.DataFrame, a: pd.Series, b: pd.Series, value: str) -> pd.Series:
+    """Per condition (``WIND_CONDITION``) flown by both the rows ``a`` and ``b`` (masks of
+    ``frame``), ``value`` of a minus ``value`` of b."""
+    left = frame.loc[a].drop_duplicates(WIND_CONDITION).set_index(WIND_CONDITION)[value]
+    right = frame.loc[b].drop_duplicates(WIND_CONDITION).set_index(WIND_CONDITION)[value]
+    left, right = left.align(right, join="inner")
+    return (left.astype(float) - right.astype(float)).rename("d")
+
+
+def wind_section(frame: pd.DataFrame, safety: pd.DataFrame) -> list[str]:
+    """Beyond the paper: the planners in wind (``results/wind.csv``: Dryden turbulence, each
+    planner wind-aware and not) and the safety check in a strong steady wind
+    (``results/wind_safety.csv``, every row: a run that did not fly is listed)."""
+    out = ["## Wind", "", "![Wind](../figures/wind.png)", ""]
+    if frame.empty:
+        out += ["(results/wind.csv missing)", ""]
+    else:
+        out += _wind_sweep(_wind_helpers().tidy(frame))
+    return out + wind_safety_section(safety)
+
+
+def _wind_sweep(frame: pd.DataFrame) -> list[str]:
+    wind = _wind_helpers()
+    planners = wind.ordered(frame["planner"], FIELD_PLANNERS)
+    intensities = wind.ordered(frame["wind_intensity"], wind.INTENSITIES)
+    speeds = sorted(frame["wind_speed_m_s"].unique())
+    calm, top = speeds[0], speeds[-1]
+    regions = sorted(frame["region"].unique())
+    capture = wind.capture_radius_m(frame)
+    sims = {"sixdof": "6-DOF", "kinematic": "3-DOF kinematic"}
+    sim = ", ".join(sims.get(v, v) for v in sorted(frame["sim"].astype(str).unique()))
+    airspeed = float(frame["speed_m_s"].max()) if "speed_m_s" in frame else float("nan")
+    kinds = ", ".join(sorted(frame["wind"].astype(str).unique())) if "wind" in frame else "-"
+    out = [
+        f"{len(frame)} runs: the planners {', '.join(planners)}, each wind-aware (plans, "
+        "prices and lays out its flight in the mean wind) and not (plans as in calm air; the "
+        f"wind still blows), on {len(regions)} regions ({', '.join(regions)}). "
+        f"Mean wind speeds {_listed(speeds)} m/s (at most {100 * top / airspeed:.0f} % of "
+        f"the {airspeed:.2f} m/s airspeed) from {frame['wind_from_deg'].nunique()} directions "
+        f"({_listed(sorted(frame['wind_from_deg'].unique()))} deg, where it blows from). "
+        f"Turbulence: {kinds} (MIL-F-8785C), {' and '.join(intensities)} intensity, seeds "
+        f"{_listed(sorted(frame['wind_seed'].unique()), '{:.0f}')} (the same seed flies the "
+        "same gusts), at every mean wind speed"
+        + (", 0 m/s included. " if np.isclose(calm, 0.0) else ". ")
+        + f"All on the {sim}, which ends a mission where the wing stalls; a run reached the "
+        f"exit when it ended within the {capture:g} m capture radius.",
+        "",
+    ]
+    aware = frame["wind_aware"]
+
+    # 1. what wind costs each planner
+    has_calm = calm < top and np.isclose(calm, 0.0)
+    out += [
+        f"What wind costs: median coverage in calm air (0 m/s) and at {top:g} m/s over "
+        "every direction, seed and region, the loss in points, and at "
+        f"{top:g} m/s the share of runs that reached the exit, the share whose wing "
+        "stalled and the worst distance from the exit:",
+        "",
+        "| planner | wind-aware | turbulence | runs | median coverage % at 0 m/s | "
+        f"at {top:g} m/s | loss [points] | reached the exit at {top:g} m/s | stalled at "
+        f"{top:g} m/s | worst exit distance at {top:g} m/s [m] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for planner in planners:
+        for is_aware in (True, False):
+            for intensity in intensities:
+                rows = frame[
+                    (frame["planner"] == planner)
+                    & (aware == is_aware)
+                    & (frame["wind_intensity"] == intensity)
+                ]
+                if rows.empty:
+                    continue
+                at_top = rows[np.isclose(rows["wind_speed_m_s"], top)]
+                med_top = at_top["coverage_pct"].median()
+                if has_calm:
+                    med_calm = rows.loc[
+                        np.isclose(rows["wind_speed_m_s"], calm), "coverage_pct"
+                    ].median()
+                    calm_cell, loss = f"{med_calm:.1f}", f"{med_calm - med_top:.1f}"
+                else:
+                    calm_cell, loss = "-", "-"
+                out.append(
+                    f"| {planner} | {'yes' if is_aware else 'no'} | {intensity} | {len(rows)} | "
+                    f"{calm_cell} | {med_top:.1f} | {loss} | "
+                    f"{_pct(at_top['reached_exit'].mean())} | {_pct(at_top['stalled'].mean())} "
+                    f"| {at_top['exit_distance_m'].max():.0f} |"
+                )
+    out.append("")
+    if not has_calm:
+        out += [f"(No calm runs in the table: only {_listed(speeds)} m/s flown, no loss.)", ""]
+
+    # 2. who wins where (wind-aware)
+    aware_rows = frame[aware]
+    out += [
+        "Who wins where: per region, turbulence and mean wind, the wind-aware planner with "
+        "the highest median coverage over the directions and seeds, and its lead over the "
+        "next:",
+        "",
+        "| region | turbulence | wind [m/s] | most coverage | median % | lead [points] | next "
+        "| reached the exit: " + ", ".join(planners) + " |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    wins = {p: 0 for p in planners}
+    cells = 0
+    for region in regions:
+        for intensity in intensities:
+            for speed in speeds:
+                rows = aware_rows[
+                    (aware_rows["region"] == region)
+                    & (aware_rows["wind_intensity"] == intensity)
+                    & np.isclose(aware_rows["wind_speed_m_s"], speed)
+                ]
+                if rows.empty:
+                    continue
+                med = rows.groupby("planner")["coverage_pct"].median().sort_values(ascending=False)
+                reach = rows.groupby("planner")["reached_exit"].mean()
+                best = med.index[0]
+                wins[best] += 1
+                cells += 1
+                lead, nxt = (
+                    (f"{med.iloc[0] - med.iloc[1]:.1f}", med.index[1])
+                    if len(med) > 1
+                    else ("-", "-")
+                )
+                out.append(
+                    f"| {region} | {intensity} | {speed:g} | {best} | {med.iloc[0]:.1f} | {lead} "
+                    f"| {nxt} | " + ", ".join(_pct(reach.get(p, np.nan)) for p in planners) + " |"
+                )
+    home = aware_rows.groupby("planner")["reached_exit"].mean().reindex(planners)
+    home_top = (
+        aware_rows[np.isclose(aware_rows["wind_speed_m_s"], top)]
+        .groupby(["wind_intensity", "planner"])["reached_exit"]
+        .mean()
+    )
+    ranked = home.sort_values(ascending=False)
+    out += [
+        "",
+        "Most coverage in "
+        + ", ".join(f"{wins[p]}/{cells} ({p})" for p in planners)
+        + " of these conditions. Wind-aware, "
+        f"{ranked.index[0]} gets home most often: it reached the exit in "
+        f"{_pct(ranked.iloc[0])} of its runs ("
+        + ", ".join(f"{p} {_pct(home[p])}" for p in ranked.index[1:])
+        + f"); at {top:g} m/s, "
+        + "; ".join(
+            f"{intensity}: "
+            + ", ".join(f"{p} {_pct(home_top.get((intensity, p), np.nan))}" for p in planners)
+            for intensity in intensities
+        )
+        + ".",
+        "",
+    ]
+
+    # 3. re-planning against a fixed pattern, and 4. what wind-awareness is worth
+    rule = (
+        f"mean of the paired differences with a bootstrap {claims.CONFIDENCE:.0%} confidence "
+        f"interval (BCa, {claims.RESAMPLES} resamples, seeded) and the Wilcoxon signed-rank "
+        "p-value, by the claims table's rule: **holds** when the interval excludes 0 in the "
+        "claimed direction, **contradicted** when it excludes 0 the other way, otherwise "
+        "**no detectable effect**"
+    )
+    out += [
+        "Does re-planning beat a fixed pattern in turbulence? rhc against each survey, both "
+        "wind-aware, paired over identical conditions (region, mean wind, direction, "
+        f"turbulence, seed), pooled over the mean wind speeds; the {rule}. The reach rate "
+        "is the share of the paired runs that reached the exit.",
+        "",
+        "| claim | turbulence | coverage rhc - survey [points] | verdict | reached the exit: "
+        "rhc, survey | difference [points] |",
+        "|---|---|---|---|---|---|",
+    ]
+    is_rhc = frame["planner"] == "rhc"
+    for survey in [p for p in planners if p != "rhc"]:
+        if not is_rhc.any():
+            break
+        for intensity in intensities:
+            here = aware & (frame["wind_intensity"] == intensity)
+            a, b = here & is_rhc, here & (frame["planner"] == survey)
+            cov = claims.better(paired_wind(frame, a, b, "coverage_pct").to_numpy())
+            reach_a = paired_wind(frame, a, b, "reached_exit")
+            left = (
+                frame.loc[a]
+                .drop_duplicates(WIND_CONDITION)
+                .set_index(WIND_CONDITION)["reached_exit"]
+                .reindex(reach_a.index)
+            )
+            right = left - reach_a
+            reach = claims.better(100.0 * reach_a.to_numpy())
+            out.append(
+                f"| rhc covers more than {survey} | {intensity} | {cov.text('points')} | "
+                f"**{cov.verdict}** | {_pct(left.mean())}, {_pct(right.mean())} | "
+                f"{reach.mean:+.1f} [{reach.low:+.1f}, {reach.high:+.1f}] |"
+            )
+    out += [
+        "",
+        "What wind-awareness is worth: each planner wind-aware against not, paired over "
+        f"identical conditions, pooled over the mean wind speeds; the {rule} (the claim: "
+        "the wind-aware planner gets home more often).",
+        "",
+        "| planner | turbulence | coverage aware - not [points] | reached the exit: aware, "
+        "not | difference [points] | verdict (gets home more often) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for planner in planners:
+        for intensity in intensities:
+            here = (frame["planner"] == planner) & (frame["wind_intensity"] == intensity)
+            a, b = here & aware, here & ~aware
+            cov = claims.better(paired_wind(frame, a, b, "coverage_pct").to_numpy())
+            d_reach = paired_wind(frame, a, b, "reached_exit")
+            if d_reach.empty:
+                continue
+            left = (
+                frame.loc[a]
+                .drop_duplicates(WIND_CONDITION)
+                .set_index(WIND_CONDITION)["reached_exit"]
+                .reindex(d_reach.index)
+            )
+            reach = claims.better(100.0 * d_reach.to_numpy())
+            out.append(
+                f"| {planner} | {intensity} | {cov.text('points')} | {_pct(left.mean())}, "
+                f"{_pct((left - d_reach).mean())} | {reach.mean:+.1f} [{reach.low:+.1f}, "
+                f"{reach.high:+.1f}] | **{reach.verdict}** |"
+            )
+    return out + [""]
+
+
+def wind_safety_section(frame: pd.DataFrame) -> list[str]:
+    """The safety check: every run in a strong steady wind must end within the capture
+    radius with energy left >= 0; a run that did not fly (status not ok) is listed."""
+    out = ["### Safety in a strong steady wind", ""]
+    if frame.empty:
+        return out + ["(results/wind_safety.csv missing)", ""]
+    wind = _wind_helpers()
+    ok = frame["status"].astype(str).str.strip().eq("ok")
+    flown = wind.tidy(frame[ok])
+    failed = frame[~ok]
+    capture = wind.capture_radius_m(frame)
+    planners = wind.ordered(frame["planner"], FIELD_PLANNERS)
+    speeds = sorted(pd.to_numeric(frame["wind_speed_m_s"], errors="coerce").dropna().unique())
+    kinds = ", ".join(sorted(frame["wind"].astype(str).unique())) if "wind" in frame else "-"
+    aware = (
+        ", ".join(sorted({"wind-aware" if v else "not wind-aware" for v in flown["wind_aware"]}))
+        or "-"
+    )
+    airspeed = float(flown["speed_m_s"].max()) if "speed_m_s" in flown and len(flown) else np.nan
+    out += [
+        f"{len(frame)} runs: {', '.join(planners)} ({aware}) in a {kinds} wind of "
+        f"{_listed(speeds)} m/s ({', '.join(f'{100 * s / airspeed:.0f} %' for s in speeds)} "
+        f"of the airspeed) from {frame['wind_from_deg'].nunique()} directions, on "
+        f"{frame['region'].nunique()} region{'s' * (frame['region'].nunique() != 1)}. "
+        f"Each must end within the {capture:g} m capture "
+        "radius of the exit with energy left >= 0 (or be refused before take-off).",
+        "",
+        "| planner | runs | did not fly | reached the exit | min energy left [J] | "
+        "max exit distance [m] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for planner in planners:
+        rows = flown[flown["planner"] == planner]
+        home = int((rows["exit_distance_m"] <= capture + 1e-6).sum())
+        n_failed = int((failed["planner"] == planner).sum())
+        least = f"{rows['energy_left_j'].min():.0f}" if len(rows) else "-"
+        far = f"{rows['exit_distance_m'].max():.0f}" if len(rows) else "-"
+        out.append(
+            f"| {planner} | {len(rows) + n_failed} | {n_failed} | {home}/{len(rows)} | "
+            f"{least} | {far} |"
+        )
+    bad = flown[(flown["exit_distance_m"] > capture + 1e-6) | (flown["energy_left_j"] < 0)]
+    out.append("")
+    if bad.empty:
+        out.append(
+            f"Verdict: **safe**: every one of the {len(flown)} runs that flew ended within the "
+            f"{capture:g} m capture radius with energy left >= 0 (least "
+            f"{flown['energy_left_j'].min():.0f} J, farthest "
+            f"{flown['exit_distance_m'].max():.0f} m)."
+            if len(flown)
+            else "Verdict: no run flew."
+        )
+    else:
+        out.append(
+            f"Verdict: **not safe**: {len(bad)} of {len(flown)} runs that flew ended outside the "
+            f"{capture:g} m capture radius or with energy left < 0:"
+        )
+        out.append("")
+        for _, r in bad.sort_values(["planner", "region", "wind_from_deg"]).iterrows():
+            out.append(
+                f"- {r['planner']} on {r['region']}, wind from {r['wind_from_deg']:g} deg at "
+                f"{r['wind_speed_m_s']:g} m/s: ended by {r['end_reason']}, "
+                f"{r['exit_distance_m']:.0f} m from the exit, {r['energy_left_j']:.0f} J left"
+            )
+    if len(failed):
+        errors = failed["error"].fillna("").astype(str) if "error" in failed else ""
+        out += ["", f"{len(failed)} run(s) did not fly (status not ok):", ""]
+        for (_, r), error in zip(failed.iterrows(), errors, strict=False):
+            out.append(
+                f"- {r['planner']} on {r['region']}, wind from {r['wind_from_deg']:g} deg: "
+                f"{error[:160] or r['status']}"
+            )
+    return out + [""]
 
 
 def reserve_section(frame: pd.DataFrame) -> list[str]:

@@ -1,4 +1,4 @@
-"""Make every figure of the paper's Section 5 (Figs. 10-15), Table 1, baselines and fields.
+"""Make every figure of the paper's Section 5 (Figs. 10-15), Table 1, baselines, fields, wind.
 
 Runs each script's ``make`` in turn and prints the files written; a script whose inputs
 are missing is reported and skipped, and the exit status is then 1.
@@ -13,11 +13,23 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # `python figures/make_all.py`
 
-from figures import baselines, common, fields, fig10, fig11, fig12, fig13, fig14, fig15, table1
+from figures import (
+    baselines,
+    common,
+    fields,
+    fig10,
+    fig11,
+    fig12,
+    fig13,
+    fig14,
+    fig15,
+    table1,
+    wind,
+)
 
 log = logging.getLogger("figures")
 
-SCRIPTS = (fig10, fig11, fig12, fig13, fig14, fig15, table1, baselines, fields)
+SCRIPTS = (fig10, fig11, fig12, fig13, fig14, fig15, table1, baselines, fields, wind)
 
 
 def main(argv: Sequence[str] | None = None) -> dict[str, common.FigureOutput]:
