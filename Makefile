@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 BENCH_STAMP := $(VENV)/.bench-installed
 
 .DEFAULT_GOAL := help
-.PHONY: help venv test test-all bench reproduce figures lint clean
+.PHONY: help venv test test-all bench reproduce reproduce-wind figures lint clean
 
 help: ## List the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  %-12s %s\n", $$1, $$2}'
@@ -36,6 +36,9 @@ bench: $(BENCH_STAMP) ## Measure speed: one JSON line per figure
 
 reproduce: $(STAMP) ## Run every sweep (both cores), then Figures 10-15, Table 1 and docs/results.md
 	$(BIN)/python experiments/reproduce.py
+
+reproduce-wind: $(STAMP) ## Run the wind sweeps (2,640 6-DOF runs), then the figures and docs/results.md
+	$(BIN)/python experiments/reproduce.py --experiments wind wind_safety
 
 figures: $(STAMP) ## Redraw the figures and the report from results/*.csv (no flying)
 	$(BIN)/python figures/make_all.py
