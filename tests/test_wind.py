@@ -240,3 +240,24 @@ def test_wind_aware_planners_get_home_in_half_the_airspeed(planner, from_deg):
     s = result.summary()
     assert s["reached_exit"], (s["end_reason"], s["exit_distance_m"])
     assert s["energy_left_j"] >= 0.0
+
+
+def test_air_turn_rate_inverts_the_trochoid_and_its_tightest_circle_is_downwind():
+    # a constant turn through the air in wind traces a trochoid over the ground; at every
+    # point the air turn rate that follows its ground curvature is the turn rate flown
+    from uavcover.wind import air_turn_rate, ground_turn_radius_m
+
+    omega, dt, wind = 0.3142, 0.01, (-5.0, 3.0)
+    steps = int(round(2 * math.pi / omega / dt))
+    x, y, course, _ = TurnModel(V).in_wind(wind).propagate(0.0, 0.0, 0.3, omega, dt, steps)
+    dx, dy = np.gradient(x, dt), np.gradient(y, dt)
+    ddx, ddy = np.gradient(dx, dt), np.gradient(dy, dt)
+    curvature = (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3
+    inner = slice(5, -5)
+    rates = [
+        air_turn_rate(k, V, wind, h) for k, h in zip(curvature[inner], course[inner], strict=True)
+    ]
+    assert np.allclose(rates, omega, rtol=2e-3)
+    w = math.hypot(*wind)
+    assert 1.0 / curvature.min() == pytest.approx(ground_turn_radius_m(V, w, omega), rel=2e-3)
+    assert ground_turn_radius_m(V, 0.0, omega) == V / omega

@@ -13,6 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .params import G_M_S2
+from .wind import air_heading, ground_course
 
 
 def load_factor(omega_rad_s: float | np.ndarray, speed_m_s: float) -> float | np.ndarray:
@@ -160,8 +161,6 @@ class TurnModel:
     def _propagate_in_wind(self, x_m, y_m, course_rad, omega_rad_s, dt_s, steps, omega0_rad_s):
         """:meth:`propagate` through an air mass drifting with the wind: the calm flight from
         the heading that holds ``course_rad`` (the crab), the drift added, courses out."""
-        from .wind import air_heading, ground_course
-
         wind = self.wind_ne_m_s
         heading = air_heading(self.speed_m_s, wind, course_rad)
         calm = replace(self, wind_ne_m_s=(0.0, 0.0))

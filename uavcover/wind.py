@@ -66,6 +66,29 @@ def path_time_s(
     return ds / g
 
 
+def ground_turn_radius_m(speed_m_s: float, wind_m_s: float, rate_rad_s: float) -> float:
+    """The tightest ground circle a turn at ``rate_rad_s`` through the air can follow all the
+    way round in a steady wind [m]: (v + w)^2 / (v rate). Following a ground curve of
+    curvature k takes the air turn rate k g^2 / sqrt(v^2 - w_across^2) (``air_turn_rate``),
+    largest with the wind behind (g = v + w); v / rate in calm air."""
+    if wind_m_s == 0.0:
+        return speed_m_s / rate_rad_s
+    return (speed_m_s + wind_m_s) ** 2 / (speed_m_s * rate_rad_s)
+
+
+def air_turn_rate(
+    curvature_per_m: float, speed_m_s: float, wind_ne_m_s: tuple[float, float], course_rad: float
+) -> float:
+    """The turn rate through the air [rad/s] that follows a ground curve of curvature
+    ``curvature_per_m`` [1/m] on course ``course_rad`` in a steady wind: the course turns at
+    k g, and the crab angle asin(w_across / v) changes with it, so the heading through the air
+    turns at k g^2 / sqrt(v^2 - w_across^2) (k v in calm air)."""
+    wn, we = wind_ne_m_s
+    across = -wn * math.sin(course_rad) + we * math.cos(course_rad)
+    g = float(ground_speed(speed_m_s, wind_ne_m_s, course_rad))
+    return curvature_per_m * g * g / math.sqrt(max(speed_m_s**2 - across**2, 1e-9))
+
+
 def worst_ground_speed(speed_m_s: float, wind: Wind) -> float:
     """The slowest the aircraft can make good over the ground, straight into the mean wind
     [m/s]: v less the wind speed (planning uses the mean wind; gusts average out)."""
@@ -149,6 +172,8 @@ __all__ = [
     "TURBULENCE_DT_S",
     "WindField",
     "air_heading",
+    "air_turn_rate",
+    "ground_turn_radius_m",
     "ground_course",
     "ground_speed",
     "path_time_s",

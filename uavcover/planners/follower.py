@@ -19,6 +19,7 @@ from ..coverage import CoverageMap
 from ..kinematics import TurnModel
 from ..objective import Outcome
 from ..params import G_M_S2, ParameterError, Pose, Scenario
+from ..wind import air_turn_rate
 from .base import Decision
 from .survey import (
     HOLE_FILL_FRACTION,
@@ -90,6 +91,8 @@ def track_rate(
     k = min(i, len(p.x) - 2)
     hx, hy = p.x[k + 1] - p.x[k], p.y[k + 1] - p.y[k]
     h = math.atan2(hy, hx)
+    if turn.wind_ne_m_s != (0.0, 0.0):  # the air turn rate that follows the ground curve
+        w_path = air_turn_rate(w_path / speed, speed, turn.wind_ne_m_s, h)
     e_y = -(state.x_m - p.x[k]) * math.sin(h) + (state.y_m - p.y[k]) * math.cos(h)
     e_psi = math.atan2(math.sin(state.psi_rad - h), math.cos(state.psi_rad - h))
     wn, zeta = TRACK_OMEGA_N, TRACK_ZETA
@@ -288,7 +291,13 @@ class SurveyPlanner:
         self._i, omega = steer(
             p, self._i, state, ex_xy, self.turn, self.speed, self.bound, self.step_s
         )
-        homing = self._i >= p.exit_start
+        # homing (the mission ends within the capture radius of the exit) on the leg home,
+        # or once less than the capture radius of the pattern is left before it: a path that
+        # ends at the exit is then not flown past it by a vehicle the wind carries wide
+        end = min(p.exit_start, len(self._s) - 1)
+        homing = self._i >= p.exit_start or (
+            self._s[end] - self._s[self._i] <= self.scenario.capture_radius_m
+        )
         steps = int(round(self.step_s / self.dt))
         x, y, psi, _ = self.turn.propagate(
             state.x_m, state.y_m, state.psi_rad, omega, self.dt, steps, state.omega_rad_s

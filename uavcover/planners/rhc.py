@@ -22,7 +22,7 @@ from ..energy import PowerModel
 from ..kinematics import TurnModel, bank_angle, load_factor
 from ..objective import Outcome, area_term, performance_index, priority
 from ..params import HOMING_GUIDANCE_S, Pose, Scenario
-from ..wind import ground_speed
+from ..wind import ground_speed, ground_turn_radius_m
 from .base import Decision, PlannerSpec
 from .follower import steer
 from .homeward import round_corners, way_home
@@ -86,7 +86,9 @@ class RecedingHorizonPlanner:
             self.escape_rates = tuple({max(turns, default=0.0), min(turns, default=0.0)} - {0.0})
         # how fast the way home turns [rad/s] (the bound if the set cannot turn at all)
         self.turn_rate = max((abs(w) for w in self.escape_rates), default=self.bound)
-        self.turn_m = self.speed / self.turn_rate  # the tightest turn the planner commands
+        # the tightest ground turn the planner commands (in a wind, wind-aware: the one its
+        # rate flies all the way round, ``wind.ground_turn_radius_m``)
+        self.turn_m = ground_turn_radius_m(self.speed, self.wind_m_s, self.turn_rate)
         self.turn_w = float(self.power.power_w(load_factor(self.turn_rate, self.speed)))
         self.airspace = Airspace.build(scenario)
         self.zoned = not self.airspace.empty

@@ -28,7 +28,7 @@ from ..energy import PowerModel
 from ..footprint import Footprint
 from ..kinematics import load_factor
 from ..params import ParameterError, Scenario, finite, optional_finite
-from ..wind import ground_speed, path_time_s
+from ..wind import ground_speed, ground_turn_radius_m, path_time_s
 
 
 @dataclass(frozen=True)
@@ -237,9 +237,9 @@ class PatternBuilder:
         self.footprint = footprint
         self.speed = scenario.vehicle.speed_m_s
         # the tightest turn over the ground: at the bound, or in a wind (wind-aware) the one
-        # the bound still flies downwind, where the ground speed is highest
+        # the bound still flies all the way round (``wind.ground_turn_radius_m``)
         wind = math.hypot(*scenario.planning_wind_ne_m_s)
-        self.radius_m = (self.speed + wind) / scenario.omega_bound_rad_s
+        self.radius_m = ground_turn_radius_m(self.speed, wind, scenario.omega_bound_rad_s)
         self.region = region
         self.airspace = airspace
         self.budget = Budget(scenario, energy_margin)
