@@ -21,7 +21,7 @@ from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
 from .planners import StepPlanner, make_planner
 from .result import MissionResult, StepRecord
-from .wind import WindField, air_heading
+from .wind import WindField, air_heading, ground_course
 
 
 class Executor(Protocol):
@@ -80,11 +80,12 @@ class KinematicExecutor:
             wind = self.wind.at(self.time_s + t)
             x = p.x_m + ax + np.cumsum(wind[:, 0]) * dt_s
             y = p.y_m + ay + np.cumsum(wind[:, 1]) * dt_s
-            gn = self.speed_m_s * np.cos(heading) + wind[:, 0]
-            ge = self.speed_m_s * np.sin(heading) + wind[:, 1]
-            c, s = np.cos(heading), np.sin(heading)
-            psi = heading + np.arctan2(-s * gn + c * ge, c * gn + s * ge)
-            gs = np.hypot(gn, ge)
+            gusts = (wind[:, 0], wind[:, 1])  # the wind at each sample
+            psi = ground_course(self.speed_m_s, gusts, heading)
+            gs = np.hypot(
+                self.speed_m_s * np.cos(heading) + gusts[0],
+                self.speed_m_s * np.sin(heading) + gusts[1],
+            )
         self.pose = Pose(float(x[-1]), float(y[-1]), float(psi[-1]), float(w[-1]))
         self.heading_rad = float(heading[-1])
         self.time_s += steps * dt_s

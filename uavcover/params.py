@@ -650,6 +650,12 @@ class Scenario:
         )
 
     @property
+    def plans_in_wind(self) -> bool:
+        """The planner is wind-aware and the air is not calm (a turbulent calm mean included):
+        it then also corrects its reserve by the energy the flight is measured to draw."""
+        return self.settings.wind_aware and not self.wind.calm
+
+    @property
     def planning_wind_ne_m_s(self) -> tuple[float, float]:
         """The wind the planner plans in (north, east) [m/s]: the mean wind when it is
         wind-aware (``planner.wind_aware``), else none."""

@@ -45,7 +45,8 @@ def ground_course(
     speed_m_s: float, wind_ne_m_s: tuple[float, float], heading_rad: np.ndarray
 ) -> np.ndarray:
     """The course over the ground [rad] of an aircraft heading ``heading_rad`` through the air
-    at v: the heading plus the drift angle, unwrapped next to the heading."""
+    at v: the heading plus the drift angle, unwrapped next to the heading. The wind is one
+    (north, east) pair, or arrays of them, one per heading (gusts)."""
     wn, we = wind_ne_m_s
     c, s = np.cos(heading_rad), np.sin(heading_rad)
     along = speed_m_s + wn * c + we * s
@@ -87,13 +88,6 @@ def air_turn_rate(
     across = -wn * math.sin(course_rad) + we * math.cos(course_rad)
     g = float(ground_speed(speed_m_s, wind_ne_m_s, course_rad))
     return curvature_per_m * g * g / math.sqrt(max(speed_m_s**2 - across**2, 1e-9))
-
-
-def worst_ground_speed(speed_m_s: float, wind: Wind) -> float:
-    """The slowest the aircraft can make good over the ground, straight into the mean wind
-    [m/s]: v less the wind speed (planning uses the mean wind; gusts average out)."""
-    wn, we = wind.mean_ne_m_s
-    return speed_m_s - math.hypot(wn, we)
 
 
 @dataclass
@@ -177,5 +171,4 @@ __all__ = [
     "ground_course",
     "ground_speed",
     "path_time_s",
-    "worst_ground_speed",
 ]

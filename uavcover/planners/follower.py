@@ -153,9 +153,7 @@ class SurveyPlanner:
         self._trimmed = False  # the rest was trimmed to the measured overhead, once
         # in a wind (wind-aware) the overhead keeps moving with the gusts: trim again as
         # often as the rest stops fitting
-        self._retrims = scenario.planning_wind_ne_m_s != (0.0, 0.0) or (
-            s.wind_aware and scenario.wind.kind == "dryden"
-        )
+        self._retrims = scenario.plans_in_wind
         self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0

@@ -101,9 +101,7 @@ class RecedingHorizonPlanner:
         self._i = 0  # the follower's sample on it
         # in a wind (wind-aware) the reserve is scaled by what the flight has drawn over the
         # steps' predicted energy (gusts and crabbing cost more than the mean-wind model)
-        self.measures_overhead = self.wind_m_s > 0.0 or (
-            scenario.settings.wind_aware and scenario.wind.kind == "dryden"
-        )
+        self.measures_overhead = scenario.plans_in_wind
         self.overhead = 1.0
         self._drawn_j = 0.0  # energy drawn over the steps so far [J]
         self._predicted_j = 0.0  # what the chosen candidates predicted for them [J]
