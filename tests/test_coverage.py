@@ -40,8 +40,19 @@ def test_window_sees_what_the_whole_region_sees():
     cmap = CoverageMap(parse_region(paper_square_wkt()), R)
     cmap.add(np.array([10.0, 700.0]), np.array([300.0, 320.0]))
     x, y = np.array([300.0, 350.0, 380.0]), np.array([250.0, 300.0, 360.0])
-    whole = shapely.intersection(sweep(x, y, R), cmap.uncovered).area
-    assert cmap.window(300.0, 250.0, 200.0).new_area(x, y, R) == pytest.approx(whole)
+    window = cmap.window(300.0, 250.0, 200.0)
+    # a disc is scored on the map's rows: what the whole map's rows see, and the exact
+    # polygons' area to within their chord error (tests/test_rowcover.py)
+    seen = sweep(x, y, R)
+    whole = shapely.intersection(seen, cmap.uncovered).area
+    assert window.new_area(x, y, R) == cmap.rows.new_area(x, y, R)
+    chord = R * (1.0 - math.cos(math.pi / 64)) * seen.length
+    assert abs(window.new_area(x, y, R) - whole) <= chord + 1.0
+    # the polygon window, cut on first use, holds the uncovered area inside its box
+    box = shapely.box(100.0, 50.0, 500.0, 450.0)
+    expected = shapely.intersection(cmap.uncovered, box)
+    assert window.uncovered.symmetric_difference(expected).area == pytest.approx(0.0, abs=1e-6)
+    assert window.new_areas(np.array([seen]))[0] == pytest.approx(whole)
 
 
 def test_centroid_of_an_untouched_square_is_its_middle():

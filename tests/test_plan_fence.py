@@ -19,14 +19,25 @@ from export_runs import (
 from uavcover.cli import export_settings
 from uavcover.params import ParameterError
 
-FIG10 = {"fig10-rhc-sixdof": ["turn_rates.bound_rad_s=0.3142"]}  # ends by energy, short of the exit
+# the exit 400 m behind the entry and a battery that flies ~420 m: the straight line home
+# fits, but any path that turns round at the bound (45 m) and reaches the exit's 50 m
+# capture circle is ~490 m long, so the mission ends by energy, short of the exit
+SHORT_BATTERY = [
+    "battery.capacity_mah=190",
+    "mission.entry.x_m=600",
+    "mission.entry.y_m=400",
+    "mission.entry.heading_deg=0",
+    "mission.exit.x_m=200",
+    "mission.exit.y_m=400",
+]
+SHORT = {"short-rhc-sixdof": ["turn_rates.bound_rad_s=0.3142", *SHORT_BATTERY]}
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     from export_runs import CASES
 
-    return export_all(tmp_path_factory, {**CASES, **FIG10})
+    return export_all(tmp_path_factory, {**CASES, **SHORT})
 
 
 def signed_clearance(fence, points: np.ndarray) -> np.ndarray:
@@ -99,7 +110,7 @@ def check_items(name: str, run: dict) -> None:
 
 
 def test_a_mission_that_ends_short_of_its_exit_says_so(runs):
-    run = runs["fig10-rhc-sixdof"]
+    run = runs["short-rhc-sixdof"]
     assert run["summary"]["end_reason"] == "energy"
     meta = plan(run)["uavcover"]
     assert meta["reached_exit"] is False and meta["end_reason"] == "energy"
@@ -152,7 +163,7 @@ def test_a_bad_export_end_exits_2_with_one_line(tmp_path):
 
 
 def test_an_energy_end_warns_in_one_line_and_exits_0(tmp_path):
-    args = [f"region={FIELD}", "sim=kinematic", "plot=false", "hydra.run.dir=run"]  # rhc: energy
+    args = ["sim=kinematic", "plot=false", "hydra.run.dir=run", *SHORT_BATTERY]  # rhc: energy
     proc = run_cli(args, tmp_path)
     assert proc.returncode == 0, proc.stderr
     warnings = [ln for ln in proc.stderr.splitlines() if "warning" in ln]

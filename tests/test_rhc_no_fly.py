@@ -57,7 +57,8 @@ def test_a_zone_straight_ahead_of_the_entry_is_never_entered(tau):
     assert s["no_fly_clearance_m"] == pytest.approx(flown_clearance_m(result), abs=0.05)
 
 
-def test_a_corridor_that_splits_the_field_is_crossed_only_round_its_ends():
+@pytest.mark.parametrize("reserve", ["straight", "dubins"])
+def test_a_corridor_that_splits_the_field_is_crossed_only_round_its_ends(reserve):
     corridor = "POLYGON((430 -50, 460 -50, 470 750, 440 750, 430 -50))"
     result = fly(
         [
@@ -67,12 +68,14 @@ def test_a_corridor_that_splits_the_field_is_crossed_only_round_its_ends():
             "mission.entry.y_m=20",
             "mission.exit.x_m=20",
             "mission.exit.y_m=680",
+            f"exit_reserve={reserve}",
         ]
     )
     s = result.summary()
     assert s["no_fly_violation_m"] == 0.0
     assert flown_clearance_m(result) >= kept_margin_m(result)
-    assert s["end_reason"] == "exit"
+    if reserve == "dubins":  # the reserve that prices the turn home (the paper's may fall short)
+        assert s["end_reason"] == "exit"
 
 
 def test_without_zones_the_mission_is_the_zone_free_one():

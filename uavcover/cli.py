@@ -38,7 +38,7 @@ from .config import (
     sim_settings,
 )
 from .params import ParameterError
-from .result import NORMAL_ENDS, MissionResult
+from .result import NORMAL_ENDS, MissionResult, write_csv
 
 log = logging.getLogger("uavcover")
 EXIT_BAD_INPUT = 2
@@ -201,7 +201,7 @@ def write_outputs(
         raise RunDirError(_run_dir_message(out_dir, ex)) from None
     temps = {name: stage / name for name in names}
     try:
-        frame.to_csv(temps["trajectory.csv"], index=False, float_format="%.6f")
+        write_csv(frame, temps["trajectory.csv"])
         temps["summary.json"].write_text(json.dumps(summary, indent=2) + "\n")
         if plot:
             _plot(result, summary, frame, temps["mission.png"])

@@ -4,17 +4,17 @@ region's validation (``parse_region``, ``check_region``).
 
 What a path sees is its footprint's sweep (:mod:`.footprint`: the path buffered by r for
 the paper's disc, docs/reproduction.md, reading 10); only the part inside the region counts.
+For a disc the map also holds Omega(k) on rows (:mod:`.rowcover`), which a step's candidates
+are scored on; the covered area the mission reports is the exact polygons'.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from .footprint import QUAD_SEGS, Footprint, as_footprint, sweep  # noqa: F401 (re-exported)
+from .footprint import QUAD_SEGS, Disk, Footprint, as_footprint, sweep  # noqa: F401 (re-exported)
 from .params import ParameterError
 
 
@@ -54,24 +54,39 @@ TILE_M = 200.0
 tiles it overlaps, so an update costs what is local, not what the whole region holds."""
 
 
-@dataclass
 class Window:
-    """The uncovered area within reach of one step: all a candidate of that step can see."""
+    """The uncovered area within reach of one step: all a candidate of that step can see.
 
-    uncovered: BaseGeometry
+    With the map's rows (a disc's map) a disc's candidates are scored on them, and the
+    polygon ``uncovered`` is cut out only if something asks for it."""
+
+    def __init__(self, uncovered: BaseGeometry | None = None, *, cut=None, rows=None) -> None:
+        self._uncovered = uncovered
+        self._cut = cut  # builds ``uncovered`` on first use
+        self.rows = rows
+
+    @property
+    def uncovered(self) -> BaseGeometry:
+        if self._uncovered is None:
+            self._uncovered = self._cut()
+        return self._uncovered
 
     def new_area(
         self, x_m: np.ndarray, y_m: np.ndarray, footprint: Footprint | float, psi_rad=None
     ) -> float:
         """Area a path would newly cover, |sweep(path) n Omega(k-1)| [m^2], seen by
-        ``footprint`` (a disc's radius [m] stands for its ``Disk``) along the poses."""
+        ``footprint`` (a disc's radius [m] stands for its ``Disk``) along the poses: for a
+        disc on the map's rows (``rowcover``), otherwise of the exact polygons."""
+        footprint = as_footprint(footprint)
+        if self.rows is not None and isinstance(footprint, Disk):
+            return self.rows.new_area(x_m, y_m, footprint.radius_m)
         if self.uncovered.is_empty:
             return 0.0
-        seen = as_footprint(footprint).sweep(x_m, y_m, psi_rad)
+        seen = footprint.sweep(x_m, y_m, psi_rad)
         return float(shapely.intersection(seen, self.uncovered).area)
 
     def new_areas(self, swept: np.ndarray) -> np.ndarray:
-        """``new_area`` for an array of swept polygons at once [m^2]."""
+        """The exact area each swept polygon of an array would newly cover [m^2]."""
         if self.uncovered.is_empty:
             return np.zeros(len(swept))
         return shapely.area(shapely.intersection(swept, self.uncovered))
@@ -104,6 +119,11 @@ class CoverageMap:
         self._areas = shapely.area(self._pieces)
         self._tree = shapely.STRtree(self._boxes)
         self._union: BaseGeometry | None = None
+        self.rows = None  # a disc's Omega(k) on rows, which candidates are scored on
+        if isinstance(self.footprint, Disk):
+            from .rowcover import RowCover  # numba loads with the first map that needs it
+
+            self.rows = RowCover(region)
 
     @property
     def uncovered(self) -> BaseGeometry:
@@ -142,19 +162,41 @@ class CoverageMap:
         return self.window_box(x_m - reach_m, y_m - reach_m, x_m + reach_m, y_m + reach_m)
 
     def window_box(self, minx: float, miny: float, maxx: float, maxy: float) -> Window:
-        """The uncovered area inside an axis-aligned box."""
+        """The uncovered area inside an axis-aligned box (cut out when first used)."""
+        return Window(cut=lambda: self._cut(minx, miny, maxx, maxy), rows=self.rows)
+
+    def _cut(self, minx: float, miny: float, maxx: float, maxy: float) -> BaseGeometry:
         box = shapely.box(minx, miny, maxx, maxy)
         idx = self._tree.query(box)
         idx = idx[self._areas[idx] > 0]
         pieces = shapely.intersection(self._pieces[idx], box)
         local = shapely.union_all(pieces[shapely.area(pieces) > 0])
         shapely.prepare(local)
-        return Window(local)
+        return local
+
+    def prefix_new_areas(
+        self, x_m: np.ndarray, y_m: np.ndarray, psi_rad: np.ndarray, ends: np.ndarray
+    ) -> np.ndarray:
+        """What each prefix of a path (samples 0..e for e in ``ends``) would newly cover,
+        before it is added [m^2]: a disc's on the rows, otherwise the exact polygons'."""
+        ends = np.asarray(ends, dtype=int)
+        if not len(ends):
+            return np.zeros(0)
+        if self.rows is not None:
+            return self.rows.prefix_new_areas(x_m, y_m, self.footprint.radius_m, ends)
+        r = self.footprint.reach_m
+        window = self.window_box(x_m.min() - r, y_m.min() - r, x_m.max() + r, y_m.max() + r)
+        if window.uncovered.is_empty:
+            return np.zeros(len(ends))
+        swept = [self.footprint.sweep(x_m[: i + 1], y_m[: i + 1], psi_rad[: i + 1]) for i in ends]
+        return window.new_areas(np.array(swept, dtype=object))
 
     def add(self, x_m: np.ndarray, y_m: np.ndarray, psi_rad=None) -> float:
         """Cover the sweep of a flown path (headings ``psi_rad`` [rad] for a footprint that
         turns with them); returns the area newly covered [m^2]."""
         seen = self.footprint.sweep(x_m, y_m, psi_rad)
+        if self.rows is not None:
+            self.rows.add(x_m, y_m, self.footprint.radius_m)
         idx = self._tree.query(seen)
         idx = idx[self._areas[idx] > 0]
         if not len(idx):

@@ -14,9 +14,9 @@ from typing import Protocol
 import numpy as np
 
 from .airspace import Airspace, build_region
-from .coverage import CoverageMap, Window
+from .coverage import CoverageMap
 from .energy import PowerModel, drain
-from .footprint import Footprint, footprint_of
+from .footprint import footprint_of
 from .kinematics import TurnModel, load_factor
 from .params import ParameterError, Pose, Scenario
 from .planners import StepPlanner, make_planner
@@ -132,7 +132,6 @@ def run_mission(
         executor.start(e.x_m, e.y_m, e.psi_rad)
     else:
         executor.start(e.x_m, e.y_m, e.psi_rad, wind)
-    r = footprint.reach_m  # the window round a step holds all its footprint sees
 
     state, energy, t = e, scenario.battery.usable_energy_j, 0.0
     homing, reason = False, "max_steps"
@@ -174,10 +173,11 @@ def run_mission(
         fx = np.concatenate(([state.x_m], flight["x_m"][:n]))
         fy = np.concatenate(([state.y_m], flight["y_m"][:n]))
         before = coverage.covered_area_m2
-        local = coverage.window_box(fx.min() - r, fy.min() - r, fx.max() + r, fy.max() + r)
         fpsi = np.concatenate(([state.psi_rad], flight["psi_rad"][:n]))
+        ends = np.append(np.arange(PREFIX_STRIDE, n, PREFIX_STRIDE), n)  # prefix i: samples 0..i
+        seen = coverage.prefix_new_areas(fx, fy, fpsi, ends)
         new = coverage.add(fx, fy, fpsi)  # the global update is the reference; prefixes fill in
-        prefix = _prefix_new_area(footprint, fx, fy, fpsi, local, new)
+        prefix = _prefix_new_area(ends, seen, new)
         no_fly_m += airspace.inside_m(fx, fy)
         for name, values in flight.items():
             record(name, values[:n] + (t if name == "t_s" else 0.0))
@@ -230,32 +230,21 @@ def run_mission(
 
 
 PREFIX_STRIDE = 5
-"""The per-sample covered area of a step is exact at every this many samples (0.5 s at
-dt_s = 0.1 s) and at the step's end, linear in between: the sweep of every prefix cost more
-than planning the step (a buffer and an intersection each), and the area seen grows almost
-linearly with the path between them anyway."""
+"""The per-sample covered area of a step is measured at every this many samples (0.5 s at
+dt_s = 0.1 s) and at the step's end, linear in between: the area seen grows almost linearly
+with the path between them."""
 
 
-def _prefix_new_area(
-    footprint: Footprint,
-    x: np.ndarray,
-    y: np.ndarray,
-    psi: np.ndarray,
-    window: Window,
-    total_m2: float,
-) -> np.ndarray:
-    """New area covered by each prefix of a flown step (for the per-sample trajectory column),
-    ``total_m2`` (the whole step's, from the global update) at its end [m^2]."""
-    n = len(x) - 1
-    ends = np.arange(PREFIX_STRIDE, n, PREFIX_STRIDE)  # prefix i holds samples 0..i
-    if window.uncovered.is_empty or not len(ends):
-        values = np.zeros(len(ends))
-    else:
-        swept = [footprint.sweep(x[: i + 1], y[: i + 1], psi[: i + 1]) for i in ends]
-        swept = np.array(swept, dtype=object)
-        values = window.new_areas(swept)
-    known = np.concatenate(([0], ends, [n]))
-    return np.interp(np.arange(1, n + 1), known, np.concatenate(([0.0], values, [total_m2])))
+def _prefix_new_area(ends: np.ndarray, seen: np.ndarray, total_m2: float) -> np.ndarray:
+    """New area covered by each prefix of a flown step (the per-sample trajectory column):
+    ``seen``, what the prefixes ending at ``ends`` (the last the whole step) see, scaled so
+    the step's end is ``total_m2`` (the exact area, from the global update), linear between
+    them [m^2]."""
+    n = int(ends[-1])
+    scale = total_m2 / seen[-1] if seen[-1] > 0.0 else 0.0
+    known = np.concatenate(([0], ends))
+    values = np.concatenate(([0.0], seen[:-1] * scale, [total_m2]))
+    return np.interp(np.arange(1, n + 1), known, values)
 
 
 __all__ = ["Executor", "KinematicExecutor", "run_mission"]

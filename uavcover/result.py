@@ -204,6 +204,41 @@ class MissionResult:
         return out
 
 
+CSV_FLOAT = "%.6f"
+"""How ``trajectory.csv`` writes a float (pandas' ``float_format``)."""
+
+
+def write_csv(frame: pd.DataFrame, path) -> None:
+    """Write ``frame`` as ``frame.to_csv(path, index=False, float_format=CSV_FLOAT)`` does,
+    byte for byte, a row at a time with one format string (pandas formats every float in
+    Python; for a 6-DOF trajectory that took as long as flying it). NaN is an empty field."""
+    if frame.empty or any(t.kind not in "fiub" for t in frame.dtypes):
+        frame.to_csv(path, index=False, float_format=CSV_FLOAT)
+        return
+    fmts, columns, nan_rows = [], [], np.zeros(len(frame), dtype=bool)
+    for name in frame.columns:
+        values = frame[name].to_numpy()
+        fmts.append(CSV_FLOAT if values.dtype.kind == "f" else "%s")  # ints, bools: as str
+        columns.append(values.tolist())
+        if values.dtype.kind == "f":
+            nan_rows |= np.isnan(values)
+    line = ",".join(fmts)
+    rows = [line % row for row in zip(*columns, strict=True)]
+    for i in np.flatnonzero(nan_rows):  # pandas writes NaN as an empty field
+        fields = (f % c[i] for f, c in zip(fmts, columns, strict=True))
+        rows[i] = ",".join("" if v == "nan" else v for v in fields)
+    header = ",".join(_csv_field(str(name)) for name in frame.columns)
+    with open(path, "w", newline="") as out:
+        out.write(header + "\n" + "\n".join(rows) + "\n")
+
+
+def _csv_field(text: str) -> str:
+    """A header field quoted as the csv module quotes it (minimal quoting)."""
+    if any(c in text for c in ',"\n\r'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
+
+
 def camera_figures(camera: Camera, distance_flown_m: float) -> dict:
     """What a survey pilot sets first, for ``sensor=camera`` (absent with the disc): the
     ground sample distance [cm/px], the swath [m], the trigger distance [m] and the photos
