@@ -44,10 +44,13 @@ def test_visits_on_a_field_with_no_fly_zones_keep_the_margin_and_the_budget(plan
     assert s["no_fly_clearance_m"] >= s["no_fly_margin_m"] - 10.0  # the follower's error
 
 
-def test_without_spare_budget_nothing_changes():
-    """The paper's square takes the whole battery: the visits find nothing they can pay for."""
+def test_without_spare_budget_little_changes():
+    """The paper's square takes the whole battery: the visits can pay only for what the
+    final re-plan's reserve of what is left frees of the plan's (``Budget.flown_to``), and
+    cost no coverage."""
     on, off = (fly("planner=boustrophedon", f"planner.remnants={f}") for f in ("true", "false"))
-    assert on.summary()["coverage_pct"] == pytest.approx(off.summary()["coverage_pct"], abs=0.2)
+    gain = on.summary()["coverage_pct"] - off.summary()["coverage_pct"]
+    assert -0.2 <= gain <= 1.0
 
 
 class Costlier:
@@ -83,3 +86,45 @@ def test_a_flight_costlier_than_planned_still_gets_home(planner):
     assert plain["end_reason"] == "exit"
     assert costly["end_reason"] == "exit" and costly["energy_left_j"] > 0
     assert costly["coverage_pct"] < plain["coverage_pct"]  # the rest was trimmed for it
+
+
+BENCHMARK = (
+    "turn_rates=range",
+    "turn_rates.bound_rad_s=0.3142",
+    "cost=decision",
+    "constraint=energy",
+    "power=maneuver",
+)
+"""The field benchmark's settings (conf/experiment/fields.yaml), on the 3-DOF."""
+
+
+@pytest.mark.parametrize("region", ["l_shape", "field_no_fly"])
+@pytest.mark.parametrize("planner", ["spiral", "boustrophedon"])
+def test_a_survey_that_leaves_the_field_uncovered_spends_the_battery(region, planner):
+    """The final re-plan spends what the plan's fit, its reserve and the executor leave:
+    a survey ends with at most 5 % of the battery unless it covers the field (without the
+    in-flight reserve of what is left and the last visit flown part of the way, the
+    L-shape's spiral went home with 6 %)."""
+    s = fly(f"region={region}", f"planner={planner}", *BENCHMARK).summary()
+    assert s["end_reason"] == "exit" and s["no_fly_violation_m"] == 0.0
+    left_pct = 100.0 * s["energy_left_j"] / s["energy_budget_j"]
+    assert left_pct <= 5.0 or s["coverage_pct"] >= 99.0
+
+
+def test_a_re_plan_in_flight_keeps_the_margin_of_what_is_left():
+    """In flight the reserve is ``energy_margin`` of what is still to fly (the overhead is
+    measured and priced in), never less than ``IN_FLIGHT_RESERVE`` of the plan's; outside
+    the re-plan the plan's limit holds."""
+    from uavcover.planners.survey import IN_FLIGHT_RESERVE, Budget
+
+    scenario = build_scenario(compose_config([]))
+    b = Budget(scenario, 0.02)
+    total, plan_limit = b.total, b.limit
+    assert plan_limit == pytest.approx(0.98 * total)
+    with b.flown_to(0.0, 1.0):  # nothing flown yet: the plan's reserve
+        assert b.limit == pytest.approx(plan_limit)
+    with b.flown_to(0.9 * total, 1.03) as inside:  # 10 % left: a reserve of ...
+        floor = 0.02 * IN_FLIGHT_RESERVE * total
+        assert inside.limit == pytest.approx(total - max(0.02 * 0.1 * total, floor))
+        assert inside.limit > plan_limit and inside.scale == 1.03
+    assert b.limit == plan_limit and b.scale == 1.0

@@ -192,7 +192,7 @@ class SurveyPlanner:
             if len(lx) >= 2:
                 legs.append((lx, ly, key))
         pose = (state.x_m, state.y_m, state.psi_rad)
-        with b.priced_at(self._overhead(spent)):  # the rest costs what the flight has shown
+        with b.flown_to(spent, self._overhead(spent)):  # the rest costs what the flight has shown
             path, unused = self.builder.assemble(legs, pose, spent, self.coverage.uncovered)
         if path.legs == 0:
             self.unused = []
@@ -202,17 +202,43 @@ class SurveyPlanner:
 
     def _visit_remnants(self, state: Pose, spent: float) -> bool:
         """Once, when the pattern is flown: the remnant visits what is left of the budget
-        pays for from here (``PatternBuilder.visit_remnants``), then home."""
+        pays for (``PatternBuilder.visit_remnants``, the last re-plan, ``last``), then home.
+
+        This is checked a little before the current leg ends, so the visits are planned
+        both from here and from where the leg ends (its rest flown first), and the path
+        whose plan sees the most of what is uncovered is flown (the current one if
+        neither sees more): visits from here leave the leg's rest unflown, visits from its
+        end may find a worse start for the greedy choice of visits."""
         if not self.builder.remnants or self._remnants_checked:
             return False
         self._remnants_checked = True
-        pose = (state.x_m, state.y_m, state.psi_rad)
+        p, i, end = self.path, self._i, self.path.exit_start
+        rest = [(p.x[i:end], p.y[i:end], p.psi[i:end], p.omega[i:end])] if end - i >= 2 else []
+        here = (state.x_m, state.y_m, state.psi_rad)
+        starts = [([], here)]
+        if rest:
+            starts.append((rest, (float(p.x[end - 1]), float(p.y[end - 1]), float(p.psi[end - 1]))))
+        uncovered = self.coverage.uncovered
+        sweep = self.coverage.footprint.sweep
+
+        def seen(parts: list[tuple]) -> float:
+            if not parts:
+                return 0.0
+            body = [np.concatenate([q[k] for q in parts]) for k in range(3)]
+            return float(sweep(*body).intersection(uncovered).area)
+
+        best, best_seen = None, seen(rest)  # the current path: its rest, then home
         b = self.builder.budget
-        with b.priced_at(self._overhead(spent)):
-            parts, end = self.builder.visit_remnants([], pose, spent, self.coverage.uncovered)
-        if not parts:
+        for before, pose in starts:
+            with b.flown_to(spent, self._overhead(spent)):
+                parts, pose = self.builder.visit_remnants(
+                    list(before), pose, spent, uncovered, last=True
+                )
+            if len(parts) > len(before) and seen(parts) > best_seen:
+                best, best_seen = (parts, pose), seen(parts)
+        if best is None:
             return False
-        self._adopt(self.builder.finish(parts, end, 0, remnants=False), [])
+        self._adopt(self.builder.finish(best[0], best[1], 0, remnants=False), [])
         return True
 
     def _planned_cost(self, start: int, end: int | None = None) -> float:
@@ -258,7 +284,7 @@ class SurveyPlanner:
         self._trimmed = True
         p = self.path
         piece = (p.x[i:end], p.y[i:end], p.psi[i:end], p.omega[i:end])
-        with b.priced_at(overhead):
+        with b.flown_to(spent, overhead):
             keep = self.builder.fits(spent, *piece, len(piece[0]))
             keep = keep or 1
             pose = (float(piece[0][keep - 1]), float(piece[1][keep - 1]), float(piece[2][keep - 1]))

@@ -109,6 +109,15 @@ REMNANT_VISITS = 8
 REMNANT_CANDIDATES = 4
 """The largest this many uncovered pieces are priced for each visit."""
 
+IN_FLIGHT_RESERVE = 0.5
+"""A re-plan in flight keeps ``energy_margin`` of what is still to fly, but never less than
+this fraction of the plan's reserve (``Budget.flown_to``): the 6-DOF's overhead over the
+last few per cent of a flight, turns home included, swings by a few per cent of that rest
+around the mean the re-plan prices it at, and a reserve that shrinks with the rest to
+nothing would leave nothing for that swing. Half the plan's reserve: with none, two of 34
+benchmark runs ran dry 3 and 10 m short of the capture circle; half still lets the final
+re-plan spend all but about 1 % of the budget [-]."""
+
 SAMPLE_M = 1.0
 """Spacing of the reference path's samples [m]."""
 
@@ -157,6 +166,7 @@ class Budget:
         if not self.energy:  # the battery also bounds a time-constrained pattern
             total = min(total, scenario.battery.usable_energy_j / self.power.power_w(1.0))
         self.total = total  # what the mission has [J or s]
+        self.margin = energy_margin
         self.limit = total * (1.0 - energy_margin)  # what a plan may spend
         self.scale = 1.0  # what flying costs over the prices below (``priced_at``)
         self.wind = scenario.planning_wind_ne_m_s  # (0, 0) in calm air or when unaware
@@ -170,6 +180,25 @@ class Budget:
             yield self
         finally:
             self.scale = before
+
+    @contextmanager
+    def flown_to(self, spent: float, scale: float):
+        """Re-plan in flight inside the block, with ``spent`` of the budget used [J or s]:
+        the rest priced at ``scale`` times its model's cost (the overhead the executor has
+        shown, ``priced_at``) and the reserve ``energy_margin`` of what is still to fly
+        (but at least ``IN_FLIGHT_RESERVE`` of the plan's), not of the whole budget.
+        Before take-off the margin is a guess at the executor's overhead over the whole
+        flight; in flight the overhead is measured and priced in, so the reserve need only
+        cover its drift over the rest, and keeping the whole budget's margin to the end
+        would leave it unspent at the exit."""
+        before = self.limit
+        reserve = self.margin * max(self.total - spent, IN_FLIGHT_RESERVE * self.total)
+        self.limit = max(before, self.total - reserve)
+        try:
+            with self.priced_at(scale):
+                yield self
+        finally:
+            self.limit = before
 
     def per_metre(self, lanes_rad: float | None = None) -> tuple[float, float]:
         """What a metre of straight flight and of a turn at the bound cost [J/m or s/m].
@@ -404,6 +433,7 @@ class PatternBuilder:
         pose,
         spent: float = 0.0,
         uncovered: BaseGeometry | None = None,
+        last: bool = False,
     ) -> tuple[list[tuple], tuple]:
         """Fly over what the pattern leaves uncovered while the budget pays for it.
 
@@ -418,6 +448,11 @@ class PatternBuilder:
         way home from their end fit the budget; up to ``REMNANT_VISITS`` visits. What the
         path sees is its footprint's sweep, as the mission scores it. ``spent``: the budget
         used before ``parts``; ``uncovered``: what was still to see before them.
+
+        With ``last`` (the final re-plan in flight: every leg flown, the battery really
+        left known), once no whole visit fits, one more is flown part of the way
+        (``_part_visit``): otherwise what a whole visit costs more than is left goes home
+        unspent. Before then a part visit would spend what later legs may still use.
         """
         spent += sum(self.budget.cost(p[0], p[1], p[3]) for p in parts)
         left = self.region if uncovered is None else uncovered
@@ -430,7 +465,7 @@ class PatternBuilder:
         for _ in range(REMNANT_VISITS):
             pieces = [g for g in shapely.get_parts(left) if g.area >= least]
             pieces = sorted(pieces, key=lambda g: -g.area)[:REMNANT_CANDIDATES]
-            options = []
+            options, reachable = [], []
             for piece in pieces:
                 tx, ty = shapely.get_coordinates(shapely.maximum_inscribed_circle(piece))[0]
                 if keep_out is not None and shapely.intersects_xy(keep_out, tx, ty):
@@ -439,6 +474,7 @@ class PatternBuilder:
                 leg = self.connect(pose, (float(tx), float(ty), h))
                 if leg is None:
                     continue
+                reachable.append(leg)
                 cost = self.budget.cost(leg[0], leg[1], leg[3])
                 home_least = level * math.hypot(tx - self.exit[0], ty - self.exit[1])
                 if spent + cost + home_least > self.budget.limit:
@@ -455,13 +491,34 @@ class PatternBuilder:
                 ):
                     chosen = leg, cost, end
                     break
-            if chosen is None:
+            if chosen is None:  # no whole visit fits: at the very end, one part of the way
+                cut = self._part_visit(reachable, spent, left, 0.5 * least) if last else None
+                if cut is not None:
+                    parts.append(cut)
+                    pose = (float(cut[0][-1]), float(cut[1][-1]), float(cut[2][-1]))
                 break
             leg, cost, pose = chosen
             parts.append(leg)
             spent += cost
             left = shapely.difference(left, self.footprint.sweep(leg[0], leg[1], leg[2]))
         return parts, pose
+
+    def _part_visit(self, legs: list[tuple], spent: float, left, least_m2: float):
+        """Of the remnant visits ``legs`` (x, y, psi, omega each) that do not fit the budget
+        whole, the one whose part that still leaves the way home (``fits``) sees the most of
+        ``left``, cut there; None if none sees ``least_m2`` [m^2]. The last lane or ring is
+        shortened to fit and so is the last visit: a visit priced whole would leave the
+        budget a whole visit cannot use unspent at the exit."""
+        best, best_seen = None, least_m2
+        for leg in legs:
+            keep = self.fits(spent, *leg, len(leg[0]))
+            if keep is None or keep < 2:
+                continue
+            cut = tuple(a[:keep] for a in leg)
+            seen = shapely.intersection(self.footprint.sweep(cut[0], cut[1], cut[2]), left).area
+            if seen >= best_seen:
+                best, best_seen = cut, seen
+        return best
 
     def _next_leg(self, pose, legs):
         """The leg (and direction) whose clear connection from ``pose`` is shortest."""
