@@ -291,8 +291,11 @@ class SurveyPlanner:
             path = self.builder.finish(
                 [tuple(a[:keep] for a in piece)], pose, p.legs, remnants=False
             )
-        self.unused = []
-        self._adopt(path, [])
+        # what the trim leaves unflown stays a leg for the final re-plan, first in line: if
+        # the rest of the flight costs less than the overhead so far says, it resumes it
+        first = min((key for _, _, key in self.unused), default=0) - 1
+        cut = [(piece[0][keep - 1 :], piece[1][keep - 1 :], first)] if keep < len(piece[0]) else []
+        self._adopt(path, cut + list(self.unused))
 
     def _adopt(self, path, unused: list) -> None:
         """Fly ``path`` from here on, keeping what was flown of the current one."""
