@@ -576,9 +576,12 @@ def baselines_section(frame: pd.DataFrame) -> list[str]:
         "rings when the rest of the path and the leg to the exit would not fit the battery "
         f"(keeping {100 * SurveySettings.energy_margin:g} % in reserve for tracking); "
         "near the end of their last leg they re-plan the unflown legs, or visit the "
-        "remnants they left, with what the battery really has left, and over the last "
+        "remnants they left (in calm air the last visit part of the way when no whole one "
+        "fits), with what the battery really has left, keeping the reserve on what is "
+        "still to fly (at least half the plan's; in a wind the plan's), and over the last "
         "30 % of the budget they trim the rest of the path to the overhead the flight has "
-        "shown over the plan's prices.",
+        "shown over the plan's prices, "
+        "keeping what the trim cut for the final re-plan.",
         "",
         "| region | planner | coverage % | exit distance [m] | duration [s] | energy left [J] "
         "| no-fly violation [m] |",

@@ -230,9 +230,9 @@ class SurveyPlanner:
         best, best_seen = None, seen(rest)  # the current path: its rest, then home
         b = self.builder.budget
         for before, pose in starts:
-            with b.flown_to(spent, self._overhead(spent)):
-                parts, pose = self.builder.visit_remnants(
-                    list(before), pose, spent, uncovered, last=True
+            with b.flown_to(spent, self._overhead(spent)):  # in a wind no part visit: the
+                parts, pose = self.builder.visit_remnants(  # overhead so far misprices it
+                    list(before), pose, spent, uncovered, last=not b.in_wind
                 )
             if len(parts) > len(before) and seen(parts) > best_seen:
                 best, best_seen = (parts, pose), seen(parts)

@@ -116,7 +116,8 @@ last few per cent of a flight, turns home included, swings by a few per cent of 
 around the mean the re-plan prices it at, and a reserve that shrinks with the rest to
 nothing would leave nothing for that swing. Half the plan's reserve: with none, two of 34
 benchmark runs ran dry 3 and 10 m short of the capture circle; half still lets the final
-re-plan spend all but about 1 % of the budget [-]."""
+re-plan spend all but about 1 % of the budget [-]. In a wind it is the whole plan's reserve
+(the overhead so far depends on the headings flown, so it does not price the rest)."""
 
 SAMPLE_M = 1.0
 """Spacing of the reference path's samples [m]."""
@@ -170,6 +171,7 @@ class Budget:
         self.limit = total * (1.0 - energy_margin)  # what a plan may spend
         self.scale = 1.0  # what flying costs over the prices below (``priced_at``)
         self.wind = scenario.planning_wind_ne_m_s  # (0, 0) in calm air or when unaware
+        self.in_wind = not scenario.wind.calm  # the air moves, planned for or not
 
     @contextmanager
     def priced_at(self, scale: float):
@@ -190,9 +192,12 @@ class Budget:
         Before take-off the margin is a guess at the executor's overhead over the whole
         flight; in flight the overhead is measured and priced in, so the reserve need only
         cover its drift over the rest, and keeping the whole budget's margin to the end
-        would leave it unspent at the exit."""
+        would leave it unspent at the exit. In a wind the reserve stays the plan's."""
         before = self.limit
-        reserve = self.margin * max(self.total - spent, IN_FLIGHT_RESERVE * self.total)
+        # in a wind the overhead so far depends on the headings flown so far, so it does
+        # not say what the rest will cost: the reserve stays the plan's
+        floor = 1.0 if self.in_wind else IN_FLIGHT_RESERVE
+        reserve = self.margin * max(self.total - spent, floor * self.total)
         self.limit = max(before, self.total - reserve)
         try:
             with self.priced_at(scale):
@@ -453,6 +458,8 @@ class PatternBuilder:
         left known), once no whole visit fits, one more is flown part of the way
         (``_part_visit``): otherwise what a whole visit costs more than is left goes home
         unspent. Before then a part visit would spend what later legs may still use.
+        In a wind the follower asks for none: the overhead measured so far depends on the
+        headings flown, and a visit cut to the budget's limit ran dry 0.4 m short.
         """
         spent += sum(self.budget.cost(p[0], p[1], p[3]) for p in parts)
         left = self.region if uncovered is None else uncovered
