@@ -128,3 +128,16 @@ def test_a_re_plan_in_flight_keeps_the_margin_of_what_is_left():
         assert inside.limit == pytest.approx(total - max(0.02 * 0.1 * total, floor))
         assert inside.limit > plan_limit and inside.scale == 1.03
     assert b.limit == plan_limit and b.scale == 1.0
+
+
+def test_in_a_wind_a_re_plan_in_flight_keeps_the_plans_reserve():
+    """In a wind the overhead so far depends on the headings flown, so a re-plan in flight
+    keeps the plan's reserve, however little is left to fly."""
+    from uavcover.planners.survey import Budget
+
+    scenario = build_scenario(compose_config(["wind=steady", "wind.speed_m_s=4"]))
+    b = Budget(scenario, 0.02)
+    plan_limit = b.limit
+    with b.flown_to(0.9 * b.total, 1.03) as inside:
+        assert inside.limit == pytest.approx(plan_limit) and inside.scale == 1.03
+    assert b.limit == plan_limit
