@@ -345,6 +345,44 @@ def test_a_killed_worker_becomes_a_failed_row_and_the_others_finish(tmp_path):
     assert "tau=3" in proc.stderr.splitlines()[-1]
 
 
+def test_batches_are_short_at_the_end_and_capped():
+    from hydra_plugins.uavcover_sweeper import BATCHES_PER_WORKER, MAX_BATCH, batch_jobs
+
+    assert batch_jobs(10, 2) == 1 and batch_jobs(0, 2) == 1  # a short launch: one job a task
+    for jobs in (24, 108, 540, 1080, 10_000):
+        for workers in (1, 2, 8):
+            k = batch_jobs(jobs, workers)
+            assert 1 <= k <= MAX_BATCH
+            assert k == 1 or jobs / k >= BATCHES_PER_WORKER * workers
+
+
+def test_a_killed_worker_in_a_batch_costs_only_its_job(tmp_path):
+    """24 jobs go to 2 workers in batches of 2: the job that kills its worker fails, its
+    batch-mate and every other job fly."""
+    taus = ",".join(str(t) for t in range(2, 14))
+    proc = run_cli(
+        [
+            "-m",
+            "experiment=fig10_11",
+            f"tau={taus}",
+            "mission.max_steps=2,3",
+            "sim=kinematic",
+            "scenario.count=1",
+            f"results_dir={tmp_path / 'results'}",
+            f"hydra.sweep.dir={tmp_path / 'multirun'}",
+        ],
+        tmp_path,
+        UAVCOVER_TEST_KILL_JOB="tau=5",
+    )
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert "batch_size=2" in proc.stdout + proc.stderr  # joblib's launch line
+    frame = read(tmp_path, "fig10_11")
+    assert len(frame) == 24
+    bad = frame[frame["status"] == "failed"]
+    assert sorted(bad["tau_s"]) == [5.0, 5.0] and all("worker died twice" in e for e in bad["error"])
+    assert (frame[frame["tau_s"] != 5.0]["status"] == "ok").all()
+
+
 def test_an_unknown_option_in_one_job_stops_the_sweep_before_any_job_flies(tmp_path):
     """Before: `-m planner=rhc,zigzag` flew the first job, then aborted, dot-files left."""
     proc = sweep(tmp_path, "planner=rhc,zigzag", "mission.max_steps=2", sim="kinematic")

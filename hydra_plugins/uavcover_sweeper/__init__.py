@@ -24,6 +24,7 @@
 
 import copy
 import itertools
+import os
 import sys
 import time
 from collections import Counter
@@ -197,6 +198,24 @@ class UavcoverSweeper(BasicSweeper):
 
     # -- launching ----------------------------------------------------------------------
 
+    def size_batches(self, jobs: int) -> None:
+        """On Hydra's joblib launcher with ``batch_size: auto`` (its default), send the
+        workers their jobs in batches of ``batch_jobs(jobs, workers)``.
+
+        Each joblib task carries the launcher's whole Hydra context (the config, the config
+        loader, the plugin registry), pickled in the parent and unpickled in the worker: for
+        a 6-DOF run of ~0.4 s, a sixth of its time. A batch pickles that context once for
+        all its jobs. joblib's own ``auto`` batches only tasks shorter than ~0.2 s, so it
+        never batches these. Any other launcher, or an explicit ``batch_size``, is left as
+        it is."""
+        options = getattr(self.launcher, "joblib", None)  # JoblibLauncher's joblib kwargs
+        if not isinstance(options, dict):
+            return
+        if getattr(self, "_auto_batches", None) is None:
+            self._auto_batches = str(options.get("batch_size", "auto")) == "auto"
+        if self._auto_batches:
+            options["batch_size"] = batch_jobs(jobs, _workers(options.get("n_jobs")))
+
     def launch_all(self, jobs, extra, state, swept, experiment) -> dict[int, int]:
         """Launch every job; relaunch what a dead worker took with it. Returns the map from
         Hydra job number to the job's place in the sweep."""
@@ -212,6 +231,7 @@ class UavcoverSweeper(BasicSweeper):
             nums = {next_num + k: i for k, i in enumerate(group)}
             order.update(nums)
             error: BaseException | None = None
+            self.size_batches(len(group))
             try:
                 self.launcher.launch([jobs[i] + extra for i in group], initial_job_idx=next_num)
             except Exception as ex:  # noqa: BLE001 (a dead worker, whatever the launcher)
@@ -246,6 +266,26 @@ class UavcoverSweeper(BasicSweeper):
                 done.add(i)
             pending = [i for i in pending if i not in done]
         return order
+
+
+BATCHES_PER_WORKER = 6
+"""``batch_jobs`` cuts a launch into at least this many batches per worker, so that the
+last batches, flown while the other worker may be idle, are short."""
+MAX_BATCH = 12
+"""The most jobs in one batch: a batch is also what a dead worker takes with it, and the
+progress bar moves a batch at a time per worker."""
+
+
+def batch_jobs(jobs: int, workers: int) -> int:
+    """The jobs per joblib batch for a launch of ``jobs`` on ``workers``: 1 for a short
+    launch, else at least ``BATCHES_PER_WORKER`` batches per worker, at most ``MAX_BATCH``."""
+    return max(1, min(MAX_BATCH, jobs // (max(1, workers) * BATCHES_PER_WORKER)))
+
+
+def _workers(n_jobs) -> int:
+    """The worker processes joblib starts for ``n_jobs`` (-1: one per core)."""
+    n = int(n_jobs) if n_jobs is not None else 1
+    return n if n > 0 else max(1, (os.cpu_count() or 1) + 1 + n)
 
 
 def _death(error: BaseException | None) -> str:
