@@ -108,9 +108,8 @@ def reproduce_walls(tmp: Path, cpus: int | None) -> None:
 def speedups(tmp: Path, cpus: int | None) -> None:
     """6-DOF missions per second per core, 2 bare processes over 1, and sweeps on 2 jobs
     over 1 job (fig12 and fig14_15 at ``SCENARIOS`` scenarios per job)."""
-    one = time.perf_counter()
-    _missions(6.0)
-    per_core = 3.0 / (time.perf_counter() - one)
+    _missions(6.0)  # warm: the first missions in a process load numba's cache
+    per_core = 3.0 / min(_missions(6.0) for _ in range(2))
     emit("sixdof_missions_per_s_per_core", per_core, "1/s", tau_s=6.0, cpus=cpus)
     emit("bare_processes_speedup_2_over_1", parallel_ceiling(), "x", cpus=cpus)
     for experiment, runs in (("fig12", 27 * SCENARIOS), ("fig14_15", 18 * SCENARIOS)):
