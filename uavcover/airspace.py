@@ -26,6 +26,28 @@ ROUTE_QUAD_SEGS = 4
 the route graph's nodes: a route round a corner turns by at most 22.5 deg per vertex."""
 
 
+ROUTE_NODE_GAP_M = 0.5
+"""How much farther than a turn radius (or the margin) off the zones the route nodes lie [m]."""
+ROUTE_NODE_TOLERANCE_M = 1.0
+"""The grown outline's vertices are thinned (Douglas-Peucker, which keeps a subset of them)
+to this tolerance [m]: a zone drawn as a fine polygon (a 64-gon round a turbine) would
+otherwise give a node per vertex, every few degrees; at 1 m a node still turns a route by
+at most ~22 deg round a turn radius of 54 m, as ``ROUTE_QUAD_SEGS`` asks."""
+
+
+def route_nodes(zones, gap_m: float) -> np.ndarray:
+    """The route graph's nodes round ``zones``: the vertices of the zones grown by ``gap_m``,
+    thinned to ``ROUTE_NODE_TOLERANCE_M``, (k, 2). Every vertex of the grown outline is
+    kept, where it bends outwards (round a zone's corner) and inwards alike: where the grown
+    outlines of two parts meet (across a field's narrow neck, say), their crossing is the
+    only node a route can turn at."""
+    grown = shapely.simplify(
+        shapely.buffer(zones, gap_m, quad_segs=ROUTE_QUAD_SEGS), ROUTE_NODE_TOLERANCE_M
+    )
+    nodes = shapely.get_coordinates(shapely.boundary(grown))
+    return np.unique(nodes.round(6), axis=0) if len(nodes) else np.empty((0, 2))
+
+
 class Airspace:
     """No-fly zones with the clearance every planned path keeps.
 
@@ -48,11 +70,9 @@ class Airspace:
             shapely.prepare(self.no_fly)
             self.keep_out = self.no_fly.buffer(self.margin_m) if self.margin_m > 0 else self.no_fly
             shapely.prepare(self.keep_out)
-            ring = self.no_fly.buffer(
-                max(self.turn_radius_m, self.margin_m) + 0.5, quad_segs=ROUTE_QUAD_SEGS
+            self._nodes = route_nodes(
+                self.no_fly, max(self.turn_radius_m, self.margin_m) + ROUTE_NODE_GAP_M
             )
-            nodes = shapely.get_coordinates(ring.boundary)
-            self._nodes = np.unique(nodes.round(6), axis=0)
         self._to_goal: dict[tuple[float, float], np.ndarray] = {}
         self._apsp: np.ndarray | None = None
 
@@ -61,6 +81,11 @@ class Airspace:
         zones = build_no_fly(scenario)
         turn = scenario.vehicle.speed_m_s / scenario.omega_bound_rad_s
         return cls(zones, scenario.no_fly_margin_m, turn)
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """The route graph's nodes round the zones, (k, 2) (``route_nodes``)."""
+        return self._nodes
 
     @property
     def empty(self) -> bool:
@@ -235,4 +260,4 @@ def build_no_fly(scenario: Scenario):
     return check_region(parse_region(scenario.no_fly_wkt, "no_fly"), "no_fly")
 
 
-__all__ = ["Airspace", "build_no_fly", "build_region"]
+__all__ = ["Airspace", "build_no_fly", "build_region", "route_nodes"]

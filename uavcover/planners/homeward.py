@@ -12,15 +12,14 @@ import numpy as np
 import shapely
 
 from .. import dubins
-from ..airspace import ROUTE_QUAD_SEGS, Airspace
+from ..airspace import Airspace
 from ..params import Scenario
 from ..regions import boundary_tolerance_m
 from .survey import SAMPLE_M
 
-ROUTE_NODE_GAP_M = 0.5
-"""How much farther than a turn radius (or the margin) off the zones the route nodes lie
-[m]: ``Airspace``'s own node ring, mirrored so that ``WayHome``'s routes are its
-``distance_to``'s (its nodes are not public)."""
+FIRST_LEG_BATCH = 16
+"""How many of the shortest routes ``WayHome.first_leg`` tests for sight at a time: the
+answer is the shortest one in sight, usually among the first few."""
 
 
 class WayHome:
@@ -32,9 +31,7 @@ class WayHome:
     def __init__(self, space: Airspace, goal: tuple[float, float]) -> None:
         self.space = space
         self.goal = (float(goal[0]), float(goal[1]))
-        gap = max(space.turn_radius_m, space.margin_m) + ROUTE_NODE_GAP_M
-        ring = shapely.buffer(space.no_fly, gap, quad_segs=ROUTE_QUAD_SEGS)
-        nodes = np.unique(shapely.get_coordinates(shapely.boundary(ring)).round(6), axis=0)
+        nodes = space.nodes
         rest = space.distance_to(self.goal, nodes)
         on = np.isfinite(rest)  # nodes from which the goal can be reached
         self.nodes, self.rest = nodes[on], rest[on]
@@ -49,13 +46,16 @@ class WayHome:
             return self.goal, 0.0
         if not len(self.nodes):
             return None
-        legs = np.stack([np.broadcast_to((x, y), self.nodes.shape), self.nodes], axis=1)
         length = np.hypot(self.nodes[:, 0] - x, self.nodes[:, 1] - y) + self.rest
-        length[~self.space.clear_many(legs)] = np.inf
-        j = int(np.argmin(length))
-        if not np.isfinite(length[j]):
-            return None
-        return (float(self.nodes[j, 0]), float(self.nodes[j, 1])), float(self.rest[j])
+        order = np.argsort(length, kind="stable")
+        for lo in range(0, len(order), FIRST_LEG_BATCH):  # the shortest routes tested first
+            batch = order[lo : lo + FIRST_LEG_BATCH]
+            legs = np.stack([np.broadcast_to((x, y), (len(batch), 2)), self.nodes[batch]], axis=1)
+            seen = np.flatnonzero(self.space.clear_many(legs))
+            if len(seen):
+                j = batch[seen[0]]
+                return (float(self.nodes[j, 0]), float(self.nodes[j, 1])), float(self.rest[j])
+        return None
 
     def _hops(self) -> np.ndarray:
         if self._next is None:  # the route graph's shortest-path tree to the goal, once
