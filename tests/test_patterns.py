@@ -11,7 +11,7 @@ from conftest import compose_config, run_cli
 from uavcover.cli import run_mission_from_config
 from uavcover.export import read_plan_waypoints
 from uavcover.params import ParameterError
-from uavcover.planners.lanes import covered_m2, lane_cells
+from uavcover.planners.lanes import covered_m2, lane_cells, swept
 from uavcover.regions import EXAMPLES_DIR, LocalFrame, load_area
 
 R = 50.0
@@ -265,6 +265,61 @@ def test_surveys_keep_out_of_a_corridor_that_splits_the_field(planner):
     planned = shapely.LineString(result.reference_xy)
     zone = shapely.from_wkt(result.scenario.no_fly_wkt)
     assert planned.distance(zone) >= result.scenario.no_fly_margin_m - 1e-6
+
+
+@pytest.mark.parametrize("deg", [0.0, 30.0, 45.0, 90.0, 137.0])
+def test_a_square_swept_along_a_direction_gains_two_reaches_times_its_width(deg):
+    a, reach = 10.0, 5.0
+    t = np.radians(deg)
+    width = a * (abs(np.cos(t)) + abs(np.sin(t)))  # the square's width across the sweep
+    g = swept(shapely.box(0, 0, a, a), t, reach)
+    assert g.area == pytest.approx(a * a + 2 * reach * width, rel=1e-9)
+
+
+def test_a_swept_l_shape_is_every_point_its_translates_reach():
+    ell = shapely.Polygon([(0, 0), (10, 0), (10, 2), (2, 2), (2, 10), (0, 10)])
+    g = swept(ell, np.radians(20.0), 3.0)
+    pts = np.random.default_rng(0).uniform(-5, 15, (20_000, 2))
+    reached = np.zeros(len(pts), dtype=bool)
+    for s in np.linspace(-3.0, 3.0, 1201):  # translates 5 mm apart
+        dx, dy = s * np.cos(np.radians(20.0)), s * np.sin(np.radians(20.0))
+        reached |= shapely.contains_xy(ell, pts[:, 0] - dx, pts[:, 1] - dy)
+    inside = shapely.contains_xy(g, pts[:, 0], pts[:, 1])
+    assert (reached & ~inside).sum() == 0  # the sweep holds every translate
+    assert (inside & ~reached).sum() <= 3  # and little more (points within 5 mm of one)
+
+
+def test_boustrophedon_lanes_pass_a_zone_at_the_margin_and_end_a_turn_radius_before_it():
+    """Before: the zones were grown by margin + turn radius all round, so the lanes beside a
+    small zone stopped short and left uncovered bands on both sides of it."""
+    zone = "POLYGON((300 330, 600 330, 600 350, 300 350, 300 330))"
+    cfg = compose_config(
+        [
+            "region='POLYGON((0 0, 900 0, 900 700, 0 700, 0 0))'",
+            f"no_fly='{zone}'",
+            "planner=boustrophedon",
+            "planner.sweep_angle_deg=0",
+            "mission.entry.x_m=20",
+            "mission.entry.y_m=20",
+            "mission.exit.x_m=20",
+            "mission.exit.y_m=680",
+            "sim=kinematic",
+            "turn_rates.bound_rad_s=0.3142",
+            "battery.capacity_mah=20000",  # everything fits: the layout alone decides
+            "planner.remnants=false",
+        ]
+    )
+    result = run_mission_from_config(cfg)
+    s = result.summary()
+    assert s["no_fly_violation_m"] == 0.0 and s["end_reason"] == "exit"
+    margin = result.scenario.no_fly_margin_m
+    turn = result.scenario.vehicle.speed_m_s / result.scenario.omega_bound_rad_s
+    zone = shapely.from_wkt(zone)
+    path = shapely.LineString(result.reference_xy)
+    assert path.distance(zone) >= margin - 1e-6
+    assert path.distance(zone) < margin + 0.5 * turn  # a lane passes beside it
+    uncovered_near = result.uncovered.intersection(zone.buffer(margin + R)).difference(zone)
+    assert uncovered_near.area < 0.05 * zone.buffer(margin + R).difference(zone).area
 
 
 def test_a_survey_with_no_room_to_leave_the_entry_is_refused():

@@ -81,24 +81,39 @@ def _words(alpha: float, beta: float, d: float):
     return out
 
 
-def all_paths(start, goal, radius_m: float) -> list[DubinsPath]:
-    """Every feasible Dubins path from pose ``start`` to pose ``goal``, shortest first."""
+def _scaled(start, goal, radius_m: float):
+    """(word, segment lengths [m]) of every feasible word, in ``_words``' order."""
     x0, y0, th0 = start
     x1, y1, th1 = goal
     dx, dy = (x1 - x0) / radius_m, (y1 - y0) / radius_m
     d = math.hypot(dx, dy)
     theta = math.atan2(dy, dx) if d > 0 else 0.0
     alpha, beta = _mod(th0 - theta), _mod(th1 - theta)
-    paths = []
-    for word, t, p, q in _words(alpha, beta, d):
-        segs = tuple(Segment(k, v * radius_m) for k, v in zip(word, (t, p, q), strict=True))
-        paths.append(DubinsPath((x0, y0, th0), radius_m, segs))
+    return [
+        (word, (t * radius_m, p * radius_m, q * radius_m))
+        for word, t, p, q in _words(alpha, beta, d)
+    ]
+
+
+def all_paths(start, goal, radius_m: float) -> list[DubinsPath]:
+    """Every feasible Dubins path from pose ``start`` to pose ``goal``, shortest first."""
+    x0, y0, th0 = start
+    paths = [
+        DubinsPath((x0, y0, th0), radius_m, tuple(map(Segment, word, lengths)))
+        for word, lengths in _scaled(start, goal, radius_m)
+    ]
     return sorted(paths, key=lambda p: p.length_m)
 
 
 def shortest(start, goal, radius_m: float) -> DubinsPath:
     """The shortest Dubins path from ``start`` to ``goal`` with turn radius ``radius_m``."""
     return all_paths(start, goal, radius_m)[0]
+
+
+def shortest_segments(start, goal, radius_m: float) -> tuple[str, tuple[float, float, float]]:
+    """``shortest``'s word and segment lengths [m], without building the path (for pricing
+    many candidate paths)."""
+    return min(_scaled(start, goal, radius_m), key=lambda wl: sum(wl[1]))
 
 
 def advance(pose, kind: str, s: np.ndarray | float, radius_m: float):

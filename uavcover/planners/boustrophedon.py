@@ -20,8 +20,8 @@ from shapely.geometry.base import BaseGeometry
 
 from .base import PlannerSpec
 from .follower import SurveyPlanner
-from .lanes import Layout, Leg, Prices, Tour, covered_m2, fit, lane_cells, layout_cost
-from .survey import SAMPLE_M, PatternBuilder, RefPath, SurveySettings
+from .lanes import Layout, Leg, Prices, Tour, covered_m2, fit, lane_cells, layout_cost, swept
+from .survey import SAMPLE_M, PatternBuilder, RefPath, SurveySettings, allowed_area
 
 COARSE_STEP_DEG = 15
 """Lane directions tried first, every this many degrees (plus the area's hull edges and the
@@ -87,8 +87,20 @@ class BoustrophedonPlanner(SurveyPlanner):
             prices = prices_at(deg)
             return lambda layout: layout_cost(layout, entry, sc.exit_xy, prices, airspace)
 
+        beside = allowed_area(region, airspace, 0.0, self.FILL_FRACTION)  # the margin off
+
+        def area_at(deg: float) -> BaseGeometry:
+            # lanes along deg pass a zone at the margin and end a turn radius before it,
+            # where they turn: the keep-out swept a turn radius along the lanes
+            if airspace.empty:
+                return area
+            ahead = swept(airspace.keep_out, math.radians(deg), builder.radius_m)
+            return shapely.difference(beside, ahead)
+
         def layout_at(deg: float, limit: float) -> tuple[float, Layout] | None:
-            cells = lane_cells(area, math.radians(deg), r, spacing, self.settings.min_lane_m, inset)
+            cells = lane_cells(
+                area_at(deg), math.radians(deg), r, spacing, self.settings.min_lane_m, inset
+            )
             if not cells:
                 return None
             order, options = Tour(cells, entry, sc.exit_xy, prices_at(deg), airspace).best()

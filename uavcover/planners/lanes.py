@@ -104,9 +104,10 @@ class Prices:
     radius_m: float
 
     def dubins(self, a, b) -> float:
-        path = dubins.shortest(a, b, self.radius_m)
+        word, lengths = dubins.shortest_segments(a, b, self.radius_m)
         return sum(
-            s.length_m * (self.straight if s.kind == "S" else self.turning) for s in path.segments
+            length * (self.straight if kind == "S" else self.turning)
+            for kind, length in zip(word, lengths, strict=True)
         )
 
     def legs(self, legs: list[Leg]) -> float:
@@ -115,6 +116,25 @@ class Prices:
         for a, b in zip(legs[:-1], legs[1:], strict=True):
             cost += self.dubins(a.end, b.start)
         return cost
+
+
+def swept(geom: BaseGeometry, angle_rad: float, reach_m: float) -> BaseGeometry:
+    """``geom`` swept ``reach_m`` both ways along direction ``angle_rad``: its Minkowski sum
+    with that segment (the two end copies and every edge's parallelogram between them)."""
+    if geom.is_empty or reach_m <= 0:
+        return geom
+    dx, dy = reach_m * math.cos(angle_rad), reach_m * math.sin(angle_rad)
+    quads = []
+    for ring in shapely.get_rings(shapely.get_parts(geom)):
+        v = shapely.get_coordinates(ring)
+        p, q = v[:-1], v[1:]
+        quads.append(
+            np.stack([p - (dx, dy), q - (dx, dy), q + (dx, dy), p + (dx, dy), p - (dx, dy)], 1)
+        )
+    edges = shapely.polygons(np.concatenate(quads))  # parallelograms, or flat along the sweep
+    edges = edges[shapely.area(edges) > 0]
+    ends = [affinity.translate(geom, -dx, -dy), affinity.translate(geom, dx, dy)]
+    return shapely.union_all([*ends, *edges])
 
 
 def lane_cells(
@@ -268,13 +288,23 @@ class Tour:
             options.append(o)
         return total, options[::-1]
 
+    def _totals(self, orders: np.ndarray) -> np.ndarray:
+        """``cost``'s totals of many orders at once ((k, n) cell indices), (k,), by the same
+        arithmetic."""
+        d, s = self.d, self.prices.straight
+        idx = 4 * orders[:, :, None] + np.arange(4)  # (k, n, 4): each cell's four corners
+        f = d[4 * self.n, idx[:, 0]] * s + self.inside[idx[:, 0]]
+        for j in range(1, orders.shape[1]):
+            t = d[idx[:, j - 1, :, None], idx[:, j, None, :]] * s + f[:, :, None]
+            f = t.min(axis=1) + self.inside[idx[:, j]]
+        return (f + d[idx[:, -1], 4 * self.n] * s).min(axis=1)
+
     def best(self) -> tuple[list[int], list[int]]:
         """The order of the cells and the corner of each."""
         n = self.n
         if n <= EXHAUSTIVE_CELLS:
-            best = min(
-                (list(p) for p in itertools.permutations(range(n))), key=lambda p: self.cost(p)[0]
-            )
+            orders = np.array(list(itertools.permutations(range(n))), dtype=np.intp)
+            best = orders[int(np.argmin(self._totals(orders)))].tolist()  # the first of the best
             return best, self.cost(best)[1]
         # nearest neighbour from the entry, then 2-opt on the order
         d = self.d
@@ -373,4 +403,5 @@ __all__ = [
     "fit",
     "lane_cells",
     "layout_cost",
+    "swept",
 ]
