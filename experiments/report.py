@@ -1233,8 +1233,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--results", type=Path, default=REPO / "results")
     parser.add_argument("--out", type=Path, default=REPO / "docs" / "results.md")
     parser.add_argument("--figures", type=Path, default=REPO / "figures")
+    parser.add_argument(
+        "--first-line",
+        default=None,
+        help="a line to write first (make reproduce's stamp of the inputs, an HTML comment)",
+    )
     args = parser.parse_args(argv)
     text, found = build(args.results, args.figures)
+    if args.first_line is not None:
+        text = args.first_line + "\n" + text
     tmp = args.out.with_name(f".{args.out.name}.partial")
     tmp.write_text(text)
     tmp.replace(args.out)

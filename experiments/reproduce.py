@@ -7,6 +7,8 @@ stop the others; the command exits non-zero at the end and names every failed ru
 An experiment is skipped as up to date only if every run it would fly is in the cache and
 verifies (manifest, sizes, hashes, rows), its table lists exactly those runs, all ok, and
 the figure's exported example run matches its cache entry; a damaged entry is re-flown.
+The figures and the report are redrawn only when what they are drawn from changed (a digest
+of it in ``figures/inputs.sha256`` and in the report's first line).
 One ``make reproduce`` at a time per results folder: a second one exits 2 at once, naming
 the one that runs (it would only redo the first's work, and a silent wait looks like a
 hang); concurrent sweeps on one folder are safe anyway (locks per run and per table).
@@ -201,6 +203,30 @@ def figure_inputs_digest(results: Path) -> str:
     return h.hexdigest()
 
 
+REPORT_STAMP = "<!-- drawn from inputs sha256 {} -->"
+"""The report's first line: the digest of what it was drawn from (``report_inputs_digest``)."""
+
+
+def report_inputs_digest(results: Path, figures: Path) -> str:
+    """sha256 over what the report is drawn from: the figures' inputs (the result tables, the
+    figure scripts it imports, the package), its own scripts and ``figures/table1.md``."""
+    h = hashlib.sha256(figure_inputs_digest(results).encode())
+    for path in (REPO / "experiments" / "report.py", REPO / "experiments" / "claims.py"):
+        h.update(path.name.encode() + b"\0" + hashlib.sha256(path.read_bytes()).digest())
+    table1 = figures / "table1.md"
+    h.update(b"table1.md\0" + (table1.read_bytes() if table1.exists() else b"(missing)"))
+    return h.hexdigest()
+
+
+def report_current(report: Path, results: Path, figures: Path) -> bool:
+    """True if ``report`` starts with the stamp of the inputs as they are now."""
+    if not report.exists():
+        return False
+    with report.open() as f:
+        first = f.readline().strip()
+    return first == REPORT_STAMP.format(report_inputs_digest(results, figures))
+
+
 def figures_current(figures: Path, results: Path) -> bool:
     """True if every figure exists and ``FIGURE_STAMP`` holds the digest of the inputs as
     they are now (by content: a fresh clone's file times say nothing)."""
@@ -286,22 +312,26 @@ def _reproduce(args) -> int:
                 f"{name}: the sweep did not finish"
             ]
     args.figures.mkdir(parents=True, exist_ok=True)
-    steps = []
     if flew or not figures_current(args.figures, args.results):
-        steps.append(
-            [
-                sys.executable,
-                "figures/make_all.py",
-                "--results",
-                str(args.results),
-                "--out",
-                str(args.figures),
-            ]
-        )
+        cmd = [
+            sys.executable,
+            "figures/make_all.py",
+            "--results",
+            str(args.results),
+            "--out",
+            str(args.figures),
+        ]
+        if run(cmd) != 0:
+            failed.append(" ".join(cmd[1:]) + " failed")
+        else:  # drawn from these inputs
+            (args.figures / FIGURE_STAMP).write_text(figure_inputs_digest(args.results) + "\n")
     else:
         print("figures: up to date (drawn from the results and scripts as they are)", flush=True)
-    steps.append(
-        [
+    if report_current(args.report, args.results, args.figures):
+        print("report: up to date (drawn from the results and scripts as they are)", flush=True)
+    else:
+        stamp = REPORT_STAMP.format(report_inputs_digest(args.results, args.figures))
+        cmd = [
             sys.executable,
             "experiments/report.py",
             "--results",
@@ -310,13 +340,11 @@ def _reproduce(args) -> int:
             str(args.report),
             "--figures",
             str(args.figures),
+            "--first-line",
+            stamp,
         ]
-    )
-    for cmd in steps:
         if run(cmd) != 0:
             failed.append(" ".join(cmd[1:]) + " failed")
-        elif cmd[1] == "figures/make_all.py":  # drawn from these inputs
-            (args.figures / FIGURE_STAMP).write_text(figure_inputs_digest(args.results) + "\n")
     print(f"reproduce: {time.perf_counter() - started:.1f} s wall", flush=True)
     if failed:
         print("reproduce: FAILED:\n  " + "\n  ".join(failed), file=sys.stderr)

@@ -242,15 +242,19 @@ def test_unknown_region_name_lists_the_shipped_ones():
         load_area("no_such_region")
 
 
-CORRIDOR_FIELD = [
+FIELD_900_BY_700 = [
     "region='POLYGON((0 0, 900 0, 900 700, 0 700, 0 0))'",
-    "no_fly='POLYGON((430 -50, 460 -50, 470 750, 440 750, 430 -50))'",
     "mission.entry.x_m=20",
     "mission.entry.y_m=20",
     "mission.exit.x_m=20",
     "mission.exit.y_m=680",
     "sim=kinematic",
     "turn_rates.bound_rad_s=0.3142",
+]
+"""A 900 m x 700 m field entered and left on its west side, on the 3-DOF at the paper's bound."""
+CORRIDOR_FIELD = [
+    *FIELD_900_BY_700,
+    "no_fly='POLYGON((430 -50, 460 -50, 470 750, 440 750, 430 -50))'",
 ]
 
 
@@ -295,16 +299,10 @@ def test_boustrophedon_lanes_pass_a_zone_at_the_margin_and_end_a_turn_radius_bef
     zone = "POLYGON((300 330, 600 330, 600 350, 300 350, 300 330))"
     cfg = compose_config(
         [
-            "region='POLYGON((0 0, 900 0, 900 700, 0 700, 0 0))'",
+            *FIELD_900_BY_700,
             f"no_fly='{zone}'",
             "planner=boustrophedon",
             "planner.sweep_angle_deg=0",
-            "mission.entry.x_m=20",
-            "mission.entry.y_m=20",
-            "mission.exit.x_m=20",
-            "mission.exit.y_m=680",
-            "sim=kinematic",
-            "turn_rates.bound_rad_s=0.3142",
             "battery.capacity_mah=20000",  # everything fits: the layout alone decides
             "planner.remnants=false",
         ]

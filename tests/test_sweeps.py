@@ -318,20 +318,24 @@ def test_a_second_reproduce_on_one_results_folder_exits_2_naming_the_first(tmp_p
     assert "another make reproduce is running" in proc.stderr and "pid 4242" in proc.stderr
 
 
-def test_a_killed_worker_becomes_a_failed_row_and_the_others_finish(tmp_path):
-    """Before: joblib's TerminatedWorkerError aborted the sweep, no CSV, most jobs unrun."""
-    proc = run_cli(
+def killing_sweep(tmp_path, kill: str, *args):
+    """A fig10_11 sweep in ``tmp_path`` whose jobs with override ``kill`` kill their worker."""
+    return run_cli(
         [
             "-m",
             "experiment=fig10_11",
-            "tau=2,3,4",
-            *KINEMATIC,
+            *args,
             f"results_dir={tmp_path / 'results'}",
             f"hydra.sweep.dir={tmp_path / 'multirun'}",
         ],
         tmp_path,
-        UAVCOVER_TEST_KILL_JOB="tau=3",
+        UAVCOVER_TEST_KILL_JOB=kill,
     )
+
+
+def test_a_killed_worker_becomes_a_failed_row_and_the_others_finish(tmp_path):
+    """Before: joblib's TerminatedWorkerError aborted the sweep, no CSV, most jobs unrun."""
+    proc = killing_sweep(tmp_path, "tau=3", "tau=2,3,4", *KINEMATIC)
     assert proc.returncode == 1, proc.stderr[-2000:]
     assert "runs again, alone" in proc.stderr
     frame = read(tmp_path, "fig10_11")
@@ -360,26 +364,22 @@ def test_a_killed_worker_in_a_batch_costs_only_its_job(tmp_path):
     """24 jobs go to 2 workers in batches of 2: the job that kills its worker fails, its
     batch-mate and every other job fly."""
     taus = ",".join(str(t) for t in range(2, 14))
-    proc = run_cli(
-        [
-            "-m",
-            "experiment=fig10_11",
-            f"tau={taus}",
-            "mission.max_steps=2,3",
-            "sim=kinematic",
-            "scenario.count=1",
-            f"results_dir={tmp_path / 'results'}",
-            f"hydra.sweep.dir={tmp_path / 'multirun'}",
-        ],
+    proc = killing_sweep(
         tmp_path,
-        UAVCOVER_TEST_KILL_JOB="tau=5",
+        "tau=5",
+        f"tau={taus}",
+        "mission.max_steps=2,3",
+        "sim=kinematic",
+        "scenario.count=1",
     )
     assert proc.returncode == 1, proc.stderr[-2000:]
     assert "batch_size=2" in proc.stdout + proc.stderr  # joblib's launch line
     frame = read(tmp_path, "fig10_11")
     assert len(frame) == 24
     bad = frame[frame["status"] == "failed"]
-    assert sorted(bad["tau_s"]) == [5.0, 5.0] and all("worker died twice" in e for e in bad["error"])
+    assert sorted(bad["tau_s"]) == [5.0, 5.0] and all(
+        "worker died twice" in e for e in bad["error"]
+    )
     assert (frame[frame["tau_s"] != 5.0]["status"] == "ok").all()
 
 
@@ -452,3 +452,28 @@ def test_a_long_mission_shows_a_progress_bar_on_a_terminal(monkeypatch, capsys):
     assert "% of the budget" in err and "71%" in err
     monkeypatch.setattr(progress, "_tty", lambda: False)
     assert progress.mission_progress(Scenario()) is None
+
+
+def test_the_report_is_up_to_date_only_while_its_inputs_are_unchanged(tmp_path):
+    """A cached `make reproduce` skips the report whose first line stamps the digest of the
+    result tables, the scripts and the package as they are now; any change redraws it."""
+    import reproduce
+
+    results, figures, report = tmp_path / "results", tmp_path / "figures", tmp_path / "r.md"
+    results.mkdir()
+    figures.mkdir()
+    (results / "fig12.csv").write_text("a,b\n1,2\n")
+    (figures / "table1.md").write_text("| x |\n")
+    assert not reproduce.report_current(report, results, figures)  # none yet
+    stamp = reproduce.REPORT_STAMP.format(reproduce.report_inputs_digest(results, figures))
+    report.write_text(stamp + "\n# Results\n")
+    assert reproduce.report_current(report, results, figures)
+    (results / "fig12.csv").write_text("a,b\n1,3\n")  # a result changed
+    assert not reproduce.report_current(report, results, figures)
+    (results / "fig12.csv").write_text("a,b\n1,2\n")
+    (figures / "table1.md").write_text("| y |\n")  # Table 1 redrawn differently
+    assert not reproduce.report_current(report, results, figures)
+    (figures / "table1.md").write_text("| x |\n")
+    assert reproduce.report_current(report, results, figures)
+    report.write_text("# Results\n")  # drawn by `make figures`: no stamp, so not known current
+    assert not reproduce.report_current(report, results, figures)
