@@ -108,26 +108,58 @@ def job_config(overrides: list[str], _memo: dict = {}):  # noqa: B006 (a per-pro
     return cfg
 
 
-def up_to_date(name: str, results: Path) -> int:
-    """The number of runs if ``results/<name>.csv`` holds exactly what the code and configs
-    would fly now (every job's cache entry present and verified, every row ok, the exported
-    example run a copy of its entry), else 0 (printing why, for a damaged entry)."""
+KEY_INDEX = ".keys"
+"""Under ``<results>/runs/``: each experiment's run keys, with the digest of what they were
+computed from (``key_inputs_digest``), so that a cached reproduce need not compose every
+job's config and scenario again to know which entries to verify."""
+
+
+def key_inputs_digest(name: str, results: Path) -> str:
+    """sha256 over everything an experiment's run keys follow from: its name and results
+    folder, the package's code fingerprint, Hydra's and OmegaConf's versions, and every file
+    of ``conf/``, ``hydra_plugins/`` and ``examples/`` (the configs, the sweeper that adds
+    the scenario axis, the region files the configs name)."""
+    import hydra
+    import omegaconf
+
+    from uavcover.cache import code_fingerprint
+
+    h = hashlib.sha256()
+    for part in (name, str(results.resolve()), code_fingerprint(), hydra.__version__):
+        h.update(part.encode() + b"\0")
+    h.update(omegaconf.__version__.encode() + b"\0")
+    for root in ("conf", "hydra_plugins", "examples"):
+        for path in sorted((REPO / root).rglob("*")):
+            if path.is_file() and "__pycache__" not in path.parts:
+                rel = path.relative_to(REPO).as_posix().encode()
+                h.update(rel + b"\0" + hashlib.sha256(path.read_bytes()).digest())
+    return h.hexdigest()
+
+
+def experiment_keys(name: str, results: Path, cache) -> tuple[list[str], dict, bool] | None:
+    """Every job's run key in sweep order, what the figure exports (``export``: the tau of
+    its example run or None, ``paths``: whether it exports paths), and whether every entry
+    was verified on the way: from the key index when its digest matches (not verified),
+    else by composing every job and verifying its entry (then indexed). None, printing why
+    for a damaged one, as soon as an entry is missing or damaged while composing (a sweep
+    must fly anyway; the index then waits for it)."""
     from hydra import initialize_config_dir
 
     from uavcover.cli import CONF_DIR, export_settings
     from uavcover.config import build_scenario, register_configs, sim_settings
-    from uavcover.sweep import RunCache, export_is_current, paths_are_current, run_key
+    from uavcover.sweep import run_key
 
-    csv = results / f"{name}.csv"
-    if not csv.exists():
-        return 0
-    rows = pd.read_csv(csv)
-    if rows.empty or (rows["status"] != "ok").any():
-        return 0
+    digest = key_inputs_digest(name, results)
+    index = results / "runs" / KEY_INDEX / f"{name}.json"
+    try:
+        memo = json.loads(index.read_text())
+        if memo.get("inputs") == digest:
+            return list(memo["keys"]), dict(memo["exports"]), False
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
     register_configs()
-    cache = RunCache(results)
-    keys = set()
-    export, paths = None, False
+    keys: list[str] = []
+    exports = {"export": None, "paths": False}
     with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
         for overrides in sweep_jobs(name, results):
             cfg = job_config(overrides)
@@ -139,10 +171,44 @@ def up_to_date(name: str, results: Path) -> int:
             if summary is None:
                 if problem:
                     print(f"[{name}] cache entry {key} is damaged ({problem}): re-flying")
-                return 0
-            keys.add(key)
-            export = cfg.get("export_trajectory_tau_s")
-            paths = bool(cfg.get("export_paths"))
+                return None
+            keys.append(key)
+            tau = cfg.get("export_trajectory_tau_s")
+            exports = {
+                "export": None if tau is None else float(tau),
+                "paths": bool(cfg.get("export_paths")),
+            }
+    index.parent.mkdir(parents=True, exist_ok=True)
+    tmp = index.with_name(f".{index.name}.{os.getpid()}")
+    tmp.write_text(json.dumps({"inputs": digest, "keys": keys, "exports": exports}))
+    tmp.replace(index)
+    return keys, exports, True
+
+
+def up_to_date(name: str, results: Path) -> int:
+    """The number of runs if ``results/<name>.csv`` holds exactly what the code and configs
+    would fly now (every job's cache entry present and verified, every row ok, the exported
+    example run a copy of its entry), else 0 (printing why, for a damaged entry)."""
+    from uavcover.sweep import RunCache, export_is_current, paths_are_current
+
+    csv = results / f"{name}.csv"
+    if not csv.exists():
+        return 0
+    rows = pd.read_csv(csv)
+    if rows.empty or (rows["status"] != "ok").any():
+        return 0
+    cache = RunCache(results)
+    found = experiment_keys(name, results, cache)
+    if found is None:
+        return 0
+    keys, exports, verified = set(found[0]), found[1], found[2]
+    for key in [] if verified else sorted(keys):  # keys from the index: verify every entry
+        summary, problem = cache.check(key)
+        if summary is None:
+            if problem:
+                print(f"[{name}] cache entry {key} is damaged ({problem}): re-flying")
+            return 0
+    export, paths = exports["export"], exports["paths"]
     if keys != set(rows["run_key"]):
         return 0
     if paths and not paths_are_current(rows, results, name):
