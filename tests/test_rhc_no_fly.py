@@ -109,3 +109,26 @@ def test_the_way_home_round_a_zone_is_longer_than_the_straight_line_and_keeps_th
     assert routed == pytest.approx(float(space.distance_to(scenario.exit_xy, np.array([start]))[0]))
     # in sight of the exit the first leg is the exit itself
     assert home.first_leg((700.0, 400.0)) == (scenario.exit_xy, 0.0)
+
+
+def test_route_nodes_round_a_finely_drawn_zone_are_few_and_change_no_route_much(monkeypatch):
+    """A turbine drawn as a 64-gon: its grown outline, thinned to 1 m, keeps a subset of its
+    vertices (each still exactly the gap off the zone), a node every ~11 deg, not every 3
+    deg; routes round it are within 0.5 % of those through every vertex."""
+    import uavcover.airspace as airspace
+
+    zone = shapely.Point(0, 0).buffer(40.0, quad_segs=16)  # 64 vertices
+    fine = Airspace(zone, margin_m=15.0, turn_radius_m=54.0)
+    gap = 54.0 + airspace.ROUTE_NODE_GAP_M
+    d = shapely.distance(zone, shapely.points(fine.nodes))
+    assert np.allclose(d, gap, atol=1e-6)
+    assert len(fine.nodes) <= 32
+    monkeypatch.setattr(airspace, "ROUTE_NODE_TOLERANCE_M", 0.0)
+    every = Airspace(zone, margin_m=15.0, turn_radius_m=54.0)
+    assert len(every.nodes) >= 4 * len(fine.nodes)
+    angles = np.radians(np.arange(0, 360, 15))
+    starts = np.column_stack([300 * np.cos(angles), 300 * np.sin(angles)])
+    for goal in ((-300.0, 0.0), (0.0, 250.0)):
+        a, b = fine.distance_to(goal, starts), every.distance_to(goal, starts)
+        assert np.all(np.isfinite(a)) and np.all(a >= b - 1e-6)
+        assert np.all(a <= 1.005 * b)
