@@ -9,7 +9,7 @@ from conftest import REPO
 
 sys.path.insert(0, str(REPO))
 
-from experiments import report  # noqa: E402
+from experiments import report, reproduce  # noqa: E402
 from figures import make_all  # noqa: E402
 
 
@@ -32,4 +32,9 @@ def test_every_figure_draws_from_the_committed_results_alone(tmp_path):
     outputs = make_all.main(["--results", str(results), "--out", str(tmp_path / "figures")])
     assert set(outputs) == {s.__name__.rsplit(".", 1)[-1] for s in make_all.SCRIPTS}
     text, _ = report.build(results, REPO / "figures")
-    assert text == (REPO / "docs" / "results.md").read_text()
+    stamp, committed = (REPO / "docs" / "results.md").read_text().split("\n", 1)
+    assert text == committed
+    # its first line stamps its inputs as committed, so a cached reproduce leaves it alone
+    assert stamp == reproduce.REPORT_STAMP.format(
+        reproduce.report_inputs_digest(results, REPO / "figures")
+    )

@@ -363,23 +363,16 @@ def test_batches_are_short_at_the_end_and_capped():
 def test_a_killed_worker_in_a_batch_costs_only_its_job(tmp_path):
     """24 jobs go to 2 workers in batches of 2: the job that kills its worker fails, its
     batch-mate and every other job fly."""
-    taus = ",".join(str(t) for t in range(2, 14))
+    taus = ",".join(str(t) for t in range(2, 26))
     proc = killing_sweep(
-        tmp_path,
-        "tau=5",
-        f"tau={taus}",
-        "mission.max_steps=2,3",
-        "sim=kinematic",
-        "scenario.count=1",
+        tmp_path, "tau=5", f"tau={taus}", "sim=kinematic", "mission.max_steps=2", "scenario.count=1"
     )
     assert proc.returncode == 1, proc.stderr[-2000:]
     assert "batch_size=2" in proc.stdout + proc.stderr  # joblib's launch line
     frame = read(tmp_path, "fig10_11")
     assert len(frame) == 24
-    bad = frame[frame["status"] == "failed"]
-    assert sorted(bad["tau_s"]) == [5.0, 5.0] and all(
-        "worker died twice" in e for e in bad["error"]
-    )
+    (bad,) = frame[frame["status"] == "failed"].itertuples()
+    assert bad.tau_s == 5.0 and "worker died twice" in bad.error
     assert (frame[frame["tau_s"] != 5.0]["status"] == "ok").all()
 
 
