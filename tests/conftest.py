@@ -66,3 +66,32 @@ def run_cli(args: list[str], cwd: Path, **extra_env: str) -> subprocess.Complete
         text=True,
         timeout=300,
     )
+
+
+WARM_UP = (
+    ["sim=sixdof", "mission.max_steps=2"],
+    ["sim=sixdof", "mission.max_steps=2", "wind=dryden", "wind.speed_m_s=3"],
+    ["sim=kinematic", "mission.max_steps=2", "region=field_no_fly", "planner=boustrophedon"],
+)
+"""Short missions that compile numba's kernels (the 6-DOF in calm air and in turbulence, the
+row scorer, the roll paths) before the tests start."""
+
+
+def pytest_configure(config) -> None:
+    """Fill numba's on-disk cache once, in the controller, before xdist starts its workers.
+    In a fresh clone the cache is empty, and otherwise each worker, and each command a test
+    runs in a subprocess while the cache is still empty, compiles every kernel itself
+    (~28 s of one core each); with the cache filled they load it (~2 s)."""
+    if hasattr(config, "workerinput"):  # an xdist worker: the controller warmed it
+        return
+    import numba
+
+    import uavcover.sixdof  # noqa: F401 (sets numba's cache folder, keyed on the source)
+    from uavcover.cli import run_mission_from_config
+
+    cache = Path(numba.config.CACHE_DIR)
+    if any(cache.rglob("sim._fly_kernel-*.nbi")) and any(cache.rglob("rowcover._new_area-*.nbi")):
+        return  # filled for this source already (numba checks each entry's file itself)
+
+    for overrides in WARM_UP:
+        run_mission_from_config(compose_config(overrides))
