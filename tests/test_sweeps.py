@@ -360,6 +360,7 @@ def test_batches_are_short_at_the_end_and_capped():
             assert k == 1 or jobs / k >= BATCHES_PER_WORKER * workers
 
 
+@pytest.mark.slow
 def test_a_killed_worker_in_a_batch_costs_only_its_job(tmp_path):
     """24 jobs go to 2 workers in batches of 2: the job that kills its worker fails, its
     batch-mate and every other job fly."""

@@ -43,7 +43,10 @@ def test_an_untrimmable_mass_names_vehicle_mass_kg():
     assert re.search(r"at [0-9.]+-[0-9.]+ kg", str(error))
 
 
-@pytest.mark.parametrize("speed", ["30", "5", "200"])
+@pytest.mark.parametrize(
+    "speed",
+    ["30", pytest.param("5", marks=pytest.mark.slow), pytest.param("200", marks=pytest.mark.slow)],
+)  # each ~8 s (a bisection over the trim envelope); the fast run keeps one side of the range
 def test_untrimmable_speed_exits_2_in_one_line_with_the_range(tmp_path, speed):
     proc = run_cli([f"vehicle.speed_m_s={speed}", "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 2, proc.stderr
