@@ -349,6 +349,7 @@ def _reproduce(args) -> int:
     failed: list[str] = []
     flew = False
     checked = {} if args.overrides else checked_experiments(args.experiments, args.results)
+    swept: list[str] = []
     for name in args.experiments:
         runs = checked.get(name, 0)
         if runs:
@@ -359,6 +360,7 @@ def _reproduce(args) -> int:
             )
             continue
         flew = True
+        swept.append(name)
         sweep = [
             uavcover,
             "-m",
@@ -377,6 +379,12 @@ def _reproduce(args) -> int:
             failed += [f"{name} {r.overrides}: {r.error}" for r in bad.itertuples()] or [
                 f"{name}: the sweep did not finish"
             ]
+    if swept and not args.overrides:  # check what flew, and index its run keys (KEY_INDEX)
+        for name, runs in checked_experiments(swept, args.results).items():
+            if not runs and not any(
+                f.startswith(f"{name} ") or f.startswith(f"{name}:") for f in failed
+            ):
+                failed.append(f"{name}: its table does not match the cache after the sweep")
     args.figures.mkdir(parents=True, exist_ok=True)
     if flew or not figures_current(args.figures, args.results):
         cmd = [
