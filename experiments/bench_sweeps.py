@@ -90,7 +90,21 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def reproduce_walls(tmp: Path, cpus: int | None) -> None:
-    """``make reproduce`` into an empty folder, then again with everything cached."""
+    """``make reproduce`` into an empty folder, then again with everything cached. The
+    committed tables of the experiments ``make reproduce`` leaves as they are (the wind
+    sweeps, ``make reproduce-wind``) are copied in first, as a clone has them: the figures
+    drawn from them would fail without."""
+    import shutil
+
+    sys.path.insert(0, str(REPO / "experiments"))
+    from reproduce import EXPERIMENTS
+
+    (tmp / "results").mkdir(parents=True, exist_ok=True)
+    for table in sorted((REPO / "results").glob("*")):
+        stem = table.name.split(".")[0].removesuffix("_paths")
+        if table.is_file() and table.suffix in (".csv", ".json") and stem not in EXPERIMENTS:
+            if not table.name.startswith((".", "fig10_11_")):
+                shutil.copy2(table, tmp / "results" / table.name)
     cmd = [
         PY,
         "experiments/reproduce.py",
