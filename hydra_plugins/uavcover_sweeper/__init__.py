@@ -24,7 +24,6 @@
 
 import copy
 import itertools
-import os
 import sys
 import time
 from collections import Counter
@@ -208,13 +207,14 @@ class UavcoverSweeper(BasicSweeper):
         all its jobs. joblib's own ``auto`` batches only tasks shorter than ~0.2 s, so it
         never batches these. Any other launcher, or an explicit ``batch_size``, is left as
         it is."""
+        from joblib import effective_n_jobs
+
         options = getattr(self.launcher, "joblib", None)  # JoblibLauncher's joblib kwargs
         if not isinstance(options, dict):
             return
-        if getattr(self, "_auto_batches", None) is None:
-            self._auto_batches = str(options.get("batch_size", "auto")) == "auto"
-        if self._auto_batches:
-            options["batch_size"] = batch_jobs(jobs, _workers(options.get("n_jobs")))
+        asked = OmegaConf.select(self.config, "hydra.launcher.batch_size", default="auto")
+        if str(asked) == "auto":  # the config as given (``options`` holds what we set)
+            options["batch_size"] = batch_jobs(jobs, effective_n_jobs(options.get("n_jobs")))
 
     def launch_all(self, jobs, extra, state, swept, experiment) -> dict[int, int]:
         """Launch every job; relaunch what a dead worker took with it. Returns the map from
@@ -280,12 +280,6 @@ def batch_jobs(jobs: int, workers: int) -> int:
     """The jobs per joblib batch for a launch of ``jobs`` on ``workers``: 1 for a short
     launch, else at least ``BATCHES_PER_WORKER`` batches per worker, at most ``MAX_BATCH``."""
     return max(1, min(MAX_BATCH, jobs // (max(1, workers) * BATCHES_PER_WORKER)))
-
-
-def _workers(n_jobs) -> int:
-    """The worker processes joblib starts for ``n_jobs`` (-1: one per core)."""
-    n = int(n_jobs) if n_jobs is not None else 1
-    return n if n > 0 else max(1, (os.cpu_count() or 1) + 1 + n)
 
 
 def _death(error: BaseException | None) -> str:
