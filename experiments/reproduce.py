@@ -125,15 +125,23 @@ def key_inputs_digest(name: str, results: Path) -> str:
     from uavcover.cache import code_fingerprint
 
     h = hashlib.sha256()
-    for part in (name, str(results.resolve()), code_fingerprint(), hydra.__version__):
+    versions = (hydra.__version__, omegaconf.__version__)
+    for part in (name, str(results.resolve()), code_fingerprint(), *versions):
         h.update(part.encode() + b"\0")
-    h.update(omegaconf.__version__.encode() + b"\0")
     for root in ("conf", "hydra_plugins", "examples"):
         for path in sorted((REPO / root).rglob("*")):
             if path.is_file() and "__pycache__" not in path.parts:
                 rel = path.relative_to(REPO).as_posix().encode()
                 h.update(rel + b"\0" + hashlib.sha256(path.read_bytes()).digest())
     return h.hexdigest()
+
+
+def entry_verifies(name: str, cache, key: str) -> bool:
+    """Whether ``key``'s cache entry is there and verifies (printing why for a damaged one)."""
+    summary, problem = cache.check(key)
+    if summary is None and problem:
+        print(f"[{name}] cache entry {key} is damaged ({problem}): re-flying")
+    return summary is not None
 
 
 def experiment_keys(name: str, results: Path, cache) -> tuple[list[str], dict, bool] | None:
@@ -167,10 +175,7 @@ def experiment_keys(name: str, results: Path, cache) -> tuple[list[str], dict, b
                 build_scenario(cfg),
                 {**sim_settings(cfg), "export": export_settings(cfg, sweep=True)},
             )
-            summary, problem = cache.check(key)
-            if summary is None:
-                if problem:
-                    print(f"[{name}] cache entry {key} is damaged ({problem}): re-flying")
+            if not entry_verifies(name, cache, key):
                 return None
             keys.append(key)
             tau = cfg.get("export_trajectory_tau_s")
@@ -202,12 +207,8 @@ def up_to_date(name: str, results: Path) -> int:
     if found is None:
         return 0
     keys, exports, verified = set(found[0]), found[1], found[2]
-    for key in [] if verified else sorted(keys):  # keys from the index: verify every entry
-        summary, problem = cache.check(key)
-        if summary is None:
-            if problem:
-                print(f"[{name}] cache entry {key} is damaged ({problem}): re-flying")
-            return 0
+    if not verified and not all(entry_verifies(name, cache, k) for k in sorted(keys)):
+        return 0  # keys from the index: every entry verified here
     export, paths = exports["export"], exports["paths"]
     if keys != set(rows["run_key"]):
         return 0
@@ -350,6 +351,7 @@ def _reproduce(args) -> int:
     flew = False
     checked = {} if args.overrides else checked_experiments(args.experiments, args.results)
     swept: list[str] = []
+    unfinished: set[str] = set()  # sweeps that failed (already named in ``failed``)
     for name in args.experiments:
         runs = checked.get(name, 0)
         if runs:
@@ -373,6 +375,7 @@ def _reproduce(args) -> int:
         if status == 3:  # every run flew; some ended before the exit or their budget (warned)
             continue
         if status != 0:
+            unfinished.add(name)
             csv = args.results / f"{name}.csv"
             rows = pd.read_csv(csv) if csv.exists() else pd.DataFrame()
             bad = rows[rows["status"] != "ok"] if len(rows) else rows
@@ -381,9 +384,7 @@ def _reproduce(args) -> int:
             ]
     if swept and not args.overrides:  # check what flew, and index its run keys (KEY_INDEX)
         for name, runs in checked_experiments(swept, args.results).items():
-            if not runs and not any(
-                f.startswith(f"{name} ") or f.startswith(f"{name}:") for f in failed
-            ):
+            if not runs and name not in unfinished:
                 failed.append(f"{name}: its table does not match the cache after the sweep")
     args.figures.mkdir(parents=True, exist_ok=True)
     if flew or not figures_current(args.figures, args.results):
