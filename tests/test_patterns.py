@@ -335,3 +335,32 @@ def test_a_survey_with_no_room_to_leave_the_entry_is_refused():
     )
     with pytest.raises(ParameterError, match="no_fly_margin_m"):
         run_mission_from_config(cfg)
+
+
+def test_boustrophedon_ranks_directions_by_what_the_whole_sampled_path_sees(monkeypatch):
+    """A comb's lanes are short pieces: what the connections and turns between them see is a
+    large share of the coverage, so the directions are ranked by the sampled path's footprint
+    (lanes and connections), which holds at least what the lanes alone cover."""
+    from uavcover.planners import boustrophedon as b
+
+    fingers = [shapely.box(x, 0, x + 150, 700) for x in (0, 300, 600)]
+    comb = shapely.union_all([shapely.box(0, 0, 900, 250), *fingers]).wkt
+    scores = []
+    seen = b.BoustrophedonPlanner._seen
+
+    def recorded(self, layout, builder, entry):
+        score = seen(self, layout, builder, entry)
+        lanes = covered_m2(
+            layout.legs(), self.coverage.footprint.half_width_m, self.coverage.region
+        )
+        scores.append((score, lanes, self.coverage.region.area))
+        return score
+
+    monkeypatch.setattr(b.BoustrophedonPlanner, "_seen", recorded)
+    cfg = compose_config([*FIELD_900_BY_700, f"region='{comb}'", "planner=boustrophedon"])
+    result = run_mission_from_config(cfg)
+    assert len(scores) >= len(b.candidate_angles(shapely.from_wkt(comb)))
+    for score, lanes, area in scores:
+        assert lanes - 1.0 <= score <= area + 1e-6
+    assert any(score > lanes * 1.05 for score, lanes, _ in scores)  # the connections count
+    assert result.summary()["end_reason"] == "exit"

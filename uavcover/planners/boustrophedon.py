@@ -18,9 +18,10 @@ import shapely
 from shapely import affinity
 from shapely.geometry.base import BaseGeometry
 
+from ..params import ParameterError
 from .base import PlannerSpec
 from .follower import SurveyPlanner
-from .lanes import Layout, Leg, Prices, Tour, covered_m2, fit, lane_cells, layout_cost, swept
+from .lanes import Layout, Leg, Prices, Tour, fit, lane_cells, layout_cost, swept
 from .survey import SAMPLE_M, PatternBuilder, RefPath, SurveySettings, allowed_area
 
 COARSE_STEP_DEG = 15
@@ -106,7 +107,7 @@ class BoustrophedonPlanner(SurveyPlanner):
             order, options = Tour(cells, entry, sc.exit_xy, prices_at(deg), airspace).best()
             full = Layout([cells[i] for i in order], options)
             chosen = fit(full, limit, estimate_at(deg), region, r)
-            return covered_m2(chosen.legs(), r, region), chosen
+            return self._seen(chosen, builder, entry), chosen
 
         if self.settings.sweep_angle_deg is not None:
             tried = {self.settings.sweep_angle_deg: layout_at(self.settings.sweep_angle_deg, limit)}
@@ -120,17 +121,34 @@ class BoustrophedonPlanner(SurveyPlanner):
         if not options:
             return builder.finish([], entry, 0), []
         ranked = sorted(options, reverse=True)[:FINALISTS]
-        best = None
+        best, error = None, None
         for _, deg in ranked:  # the finalists sampled and fitted to the budget for real
-            path, layout = self._fitted(tried[deg][1], builder, entry, estimate_at(deg))
+            try:
+                path, layout = self._fitted(tried[deg][1], builder, entry, estimate_at(deg))
+            except ParameterError as ex:  # its last lane leaves no way home: the next one
+                error = error or ex
+                continue
             seen = _path_coverage(path, r, region)
             if best is None or seen > best[0] + 1e-6:
                 best = (seen, deg, path, layout)
+        if best is None:
+            raise error
         _, deg, path, layout = best
         self.sweep_angle_rad = math.radians(deg)
         if builder.remnants:  # the layout fitted without them; then they spend what is left
             path = self._sample(layout, builder, entry, remnants=True)
         return path, []
+
+    def _seen(self, layout: Layout, builder: PatternBuilder, entry) -> float:
+        """Area the layout's lanes and connections see [m^2], the leg home left out: on a
+        field whose lanes are short pieces, the connections and turns see a third of what is
+        covered, so the lanes alone rank the directions wrongly."""
+        parts, _, _ = self._parts(layout, builder, entry)
+        if not parts:
+            return 0.0
+        x, y = (np.concatenate([p[i] for p in parts]) for i in (0, 1))
+        r, region = self.coverage.footprint.half_width_m, self.coverage.region
+        return _xy_coverage(x, y, r, region)
 
     def _fitted(self, layout: Layout, builder: PatternBuilder, entry, estimate):
         """The layout refitted until its sampled path (with its routed connections and leg
@@ -167,6 +185,13 @@ class BoustrophedonPlanner(SurveyPlanner):
         """The layout's legs joined by connections that keep the no-fly margin; a leg no
         such connection reaches is left out; then the remnant visits with ``remnants``
         (the layout is fitted to the budget without them)."""
+        parts, pose, n = self._parts(layout, builder, entry)
+        return builder.finish(parts, pose, n, remnants=remnants)
+
+    @staticmethod
+    def _parts(layout: Layout, builder: PatternBuilder, entry) -> tuple[list[tuple], tuple, int]:
+        """The layout's legs and their connections as sampled pieces, the pose they end at
+        and the number of legs flown (a leg no connection reaches is left out)."""
         parts: list[tuple] = []
         pose = entry
         n = 0
@@ -177,12 +202,17 @@ class BoustrophedonPlanner(SurveyPlanner):
             parts += [conn, _straight(leg, builder.speed)]
             pose = leg.end
             n += 1
-        return builder.finish(parts, pose, n, remnants=remnants)
+        return parts, pose, n
 
 
 def _path_coverage(path: RefPath, radius_m: float, region: BaseGeometry) -> float:
     """Area of the region the reference path's footprint covers [m^2]."""
-    line = shapely.LineString(np.column_stack([path.x, path.y])).simplify(0.5)
+    return _xy_coverage(path.x, path.y, radius_m, region)
+
+
+def _xy_coverage(x: np.ndarray, y: np.ndarray, radius_m: float, region: BaseGeometry) -> float:
+    """Area of the region a footprint of ``radius_m`` along the samples covers [m^2]."""
+    line = shapely.LineString(np.column_stack([x, y])).simplify(0.5)
     return float(shapely.intersection(shapely.buffer(line, radius_m, quad_segs=8), region).area)
 
 
