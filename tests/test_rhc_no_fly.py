@@ -132,3 +132,75 @@ def test_route_nodes_round_a_finely_drawn_zone_are_few_and_change_no_route_much(
         a, b = fine.distance_to(goal, starts), every.distance_to(goal, starts)
         assert np.all(np.isfinite(a)) and np.all(a >= b - 1e-6)
         assert np.all(a <= 1.005 * b)
+
+
+def test_the_way_home_from_outside_a_non_convex_region_goes_round_the_zones():
+    """A turn can take the vehicle outside the region, where the routes that also keep off
+    the outside find no node in sight. The way home then rounds the zones alone (it may
+    cross the region's edge, never a zone); before, it ran straight to the exit through the
+    zone between."""
+    from uavcover.airspace import build_region
+    from uavcover.coverage import CoverageMap
+    from uavcover.footprint import footprint_of
+    from uavcover.params import Pose
+    from uavcover.planners.rhc import RecedingHorizonPlanner
+
+    ell = "POLYGON((0 0, 800 0, 800 300, 300 300, 300 800, 0 800, 0 0))"
+    zone = "POLYGON((120 300, 180 300, 180 700, 120 700, 120 300))"  # across the west arm
+    sc = build_scenario(
+        compose_config(
+            [
+                *KINEMATIC,
+                f"region='{ell}'",
+                f"no_fly='{zone}'",
+                "exit_reserve=dubins",
+                "mission.exit.x_m=150",
+                "mission.exit.y_m=150",
+            ]
+        )
+    )
+    planner = RecedingHorizonPlanner(sc, CoverageMap(build_region(sc), footprint_of(sc.sensor)))
+    start = Pose(150.0, 860.0, -math.pi / 2)  # 60 m north of the arm, heading south at the zone
+    assert planner.way_home.first_leg((start.x_m, start.y_m)) is None
+    path = planner.lay_out_home(start)
+    line = shapely.LineString(np.column_stack([path.x, path.y]))
+    keep_out = Airspace.build(sc).keep_out
+    assert shapely.intersection(line, keep_out).length < 1e-6
+    assert math.dist((path.x[-1], path.y[-1]), sc.exit_xy) < 1e-6
+    reach = planner.home((start.x_m, start.y_m), start.psi_rad, 0.0)[0]
+    assert reach > math.dist((start.x_m, start.y_m), sc.exit_xy) + 5.0  # round, not across
+
+
+def test_the_turn_onto_the_way_home_swings_away_from_a_zone_beside_the_vehicle():
+    """The exit is in plain sight due south, the vehicle heads north 25 m east of a zone's
+    keep-out: turning left onto the way home (as short as turning right) would swing
+    through the zone, so it turns right, and the reserve prices that turn."""
+    from uavcover.airspace import build_region
+    from uavcover.coverage import CoverageMap
+    from uavcover.footprint import footprint_of
+    from uavcover.params import Pose
+    from uavcover.planners.rhc import RecedingHorizonPlanner
+
+    zone = "POLYGON((300 400, 400 400, 400 500, 300 500, 300 400))"
+    sc = build_scenario(
+        compose_config(
+            [
+                *KINEMATIC,
+                SQUARE,
+                f"no_fly='{zone}'",
+                "exit_reserve=dubins",
+                "mission.exit.x_m=440",
+                "mission.exit.y_m=20",
+            ]
+        )
+    )
+    planner = RecedingHorizonPlanner(sc, CoverageMap(build_region(sc), footprint_of(sc.sensor)))
+    start = Pose(440.0, 450.0, math.pi / 2)
+    space = Airspace.build(sc)
+    assert space.clear(np.array([440.0, 440.0]), np.array([450.0, 20.0]))  # in sight
+    path = planner.lay_out_home(start)
+    assert space.clear(path.x, path.y)
+    assert path.x[1:40].max() > 440.0  # it turned east, to the right
+    reach = planner.home((start.x_m, start.y_m), start.psi_rad, 0.0)[0]
+    flown = float(np.sum(np.hypot(np.diff(path.x), np.diff(path.y))))
+    assert reach == pytest.approx(flown, rel=0.01)

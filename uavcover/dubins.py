@@ -169,10 +169,17 @@ def to_point(pose, point, radius_m: float) -> DubinsPath | None:
     """The shortest bounded-curvature path from ``pose`` to a point, any arrival heading: a
     turn towards it, then straight (CS; Dubins 1957, free final heading); None if the point
     lies inside both turning circles (close beside the vehicle), where no CS path exists."""
+    paths = to_point_paths(pose, point, radius_m)
+    return paths[0] if paths else None
+
+
+def to_point_paths(pose, point, radius_m: float) -> list[DubinsPath]:
+    """``to_point``'s candidates, shortest first: the left turn then straight and the right
+    turn then straight, each where the point lies outside its turning circle."""
     x, y, psi = pose
     px, py = point
     s, c = math.sin(psi), math.cos(psi)
-    best = None
+    paths = []
     for sign, kind in ((1.0, "L"), (-1.0, "R")):  # left (omega > 0, towards +y), right
         cx, cy = x - sign * radius_m * s, y + sign * radius_m * c
         d = math.hypot(px - cx, py - cy)
@@ -183,14 +190,17 @@ def to_point(pose, point, radius_m: float) -> DubinsPath | None:
         arc = ((at - a0) * sign) % TWO_PI
         if arc > TWO_PI - 1e-9:  # a point dead ahead: no turn, not a full circle
             arc = 0.0
-        path = DubinsPath(
-            (x, y, psi),
-            radius_m,
-            (Segment(kind, radius_m * arc), Segment("S", math.sqrt(d * d - radius_m * radius_m))),
+        paths.append(
+            DubinsPath(
+                (x, y, psi),
+                radius_m,
+                (
+                    Segment(kind, radius_m * arc),
+                    Segment("S", math.sqrt(d * d - radius_m * radius_m)),
+                ),
+            )
         )
-        if best is None or path.length_m < best.length_m:
-            best = path
-    return best
+    return sorted(paths, key=lambda p: p.length_m)  # stable: the left turn first on a tie
 
 
 def to_point_length(pose, point, radius_m: float) -> float:

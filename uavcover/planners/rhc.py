@@ -25,7 +25,7 @@ from ..params import HOMING_GUIDANCE_S, Pose, Scenario
 from ..wind import ground_speed, ground_turn_radius_m
 from .base import Decision, PlannerSpec
 from .follower import steer
-from .homeward import round_corners, way_home
+from .homeward import WayHome, round_corners, way_home
 from .survey import SAMPLE_M, RefPath, headings, polyline_omega
 
 NO_FLY_TOUCH_M = 1e-3
@@ -93,6 +93,7 @@ class RecedingHorizonPlanner:
         self.airspace = Airspace.build(scenario)
         self.zoned = not self.airspace.empty
         self.way_home = way_home(coverage.region, self.airspace, scenario)
+        self._zones_home: WayHome | None = None  # ``route_home``'s fallback, on first use
         self.capture_m = scenario.capture_radius_m
         # the paper's straight reserve is the direct path's time alone (reading 6)
         self.slack_s = HOMING_SLACK_STEPS * self.tau if self.dubins_reserve else 0.0
@@ -194,11 +195,7 @@ class RecedingHorizonPlanner:
         route's, a little longer) at v, and the time at the bound is the roll, the turn's
         arc and the corners' arcs (``WayHome.corner_arcs_m``) at v.
         """
-        first, rest = self.exit_xy, 0.0
-        if self.way_home is not None:
-            leg = self.way_home.first_leg(end)
-            if leg is not None:
-                first, rest = leg
+        routes, first, rest = self.route_home(end)
         dx, dy = first[0] - end[0], first[1] - end[1]
         distance = math.hypot(dx, dy) + rest
         turn = math.remainder(math.atan2(dy, dx) - psi_rad, 2.0 * math.pi)
@@ -207,7 +204,7 @@ class RecedingHorizonPlanner:
             float(bank_angle(omega_rad_s, self.speed)), phi
         ) + self.turn.roll_time_s(phi, 0.0)
         if self.dubins_reserve:
-            path = self.first_path((end[0], end[1], psi_rad), first, rest)
+            path = self.first_path((end[0], end[1], psi_rad), first, rest, routes)
             if path is None:  # the exit beside the vehicle: a full circle, then straight
                 arc = 2.0 * math.pi * self.turn_m
                 reach = arc + math.hypot(dx, dy)
@@ -215,7 +212,7 @@ class RecedingHorizonPlanner:
                 arc = sum(seg.length_m for seg in path.segments if seg.kind != "S")
                 reach = path.length_m + rest
             if rest > 0.0:  # the route's corners after its first node, rounded at the bound
-                arc += self.way_home.corner_arcs_m(first, self.turn_m)
+                arc += routes.corner_arcs_m(first, self.turn_m)
             if self.wind_m_s > 0.0:
                 return (
                     reach,
@@ -372,16 +369,59 @@ class RecedingHorizonPlanner:
         return Decision(float(best), cost, s, len(memo), outcome, x, y, psi, homing=s == 0.0)
 
     # -- the path home (exit_reserve=dubins) ---------------------------------------------------
-    def first_path(self, pose, first: tuple[float, float], rest: float):
+    def route_home(self, point: tuple[float, float]):
+        """The routes home from ``point`` and their first leg: (routes, first node, the
+        route's length from there [m]); (None, the exit, 0) where a straight line serves or
+        no route exists (``point`` inside the keep-out).
+
+        The routes keep off the zones and, on a non-convex region, off what lies outside it
+        (``homeward.way_home``). From a point those find no route from (outside the region,
+        where a turn took the vehicle, or in a strip too narrow for a node a turn radius off
+        its edges) the routes round the zones alone take over: the way home may cross the
+        region's edge, never a zone. Without them the way home ran straight to the exit,
+        through the zones between (49.7 m into a pylon's zone on de_oilseed_strip)."""
+        if self.way_home is None:
+            return None, self.exit_xy, 0.0
+        leg = self.way_home.first_leg(point)
+        if leg is None and self.zoned and self.way_home.space is not self.airspace:
+            if self._zones_home is None:
+                self._zones_home = WayHome(self.airspace, self.exit_xy)
+            leg = self._zones_home.first_leg(point)
+            if leg is not None:
+                return self._zones_home, *leg
+        if leg is None:
+            return None, self.exit_xy, 0.0
+        return self.way_home, *leg
+
+    def first_path(self, pose, first: tuple[float, float], rest: float, routes: WayHome | None):
         """The first leg of the path home from ``pose`` at the bound: to the exit in sight,
-        the turn to face it and straight (``dubins.to_point``; None beside it); to a route
-        node, the shortest Dubins path that passes it heading for the route's next point
-        (a turn and straight alone could reach it heading away, with no room to turn)."""
+        the turn to face it and straight (``dubins.to_point``; None beside it); to a node of
+        ``routes``, the shortest Dubins path that passes it heading for the route's next
+        point (a turn and straight alone could reach it heading away, with no room to
+        turn). Of those candidates, the shortest that keeps the margin off the zones, if one
+        does: the route is chosen by a straight sight line from the position, and the turn
+        onto it can swing through a zone beside the vehicle (188 m into the farmyard of
+        za_wheat_keyhole in a 7 m/s wind). The reserve prices the path that is flown."""
         if rest == 0.0:
-            return dubins.to_point(pose, first, self.turn_m)
-        nx, ny = self.way_home.after(first)
-        heading = math.atan2(ny - first[1], nx - first[0])
-        return dubins.shortest(pose, (first[0], first[1], heading), self.turn_m)
+            paths = dubins.to_point_paths(pose, first, self.turn_m)
+        else:
+            nx, ny = routes.after(first)
+            heading = math.atan2(ny - first[1], nx - first[0])
+            paths = dubins.all_paths(pose, (first[0], first[1], heading), self.turn_m)
+        if not paths:
+            return None
+        if self.zoned and len(paths) > 1 and self._zone_near(pose, first):
+            for path in paths:
+                x, y, _ = dubins.sample(path, step_m=SAMPLE_M)
+                if self.airspace.clear(x, y):
+                    return path
+        return paths[0]
+
+    def _zone_near(self, pose, point: tuple[float, float]) -> bool:
+        """Whether a turn-then-straight from ``pose`` to ``point`` may reach the keep-out:
+        such a path keeps within two turn radii of the straight line between them."""
+        line = shapely.LineString([pose[:2], point])
+        return float(shapely.distance(self.airspace.keep_out, line)) < 2.0 * self.turn_m
 
     def lay_out_home(self, state: Pose) -> RefPath:
         """The path home the heading-aware reserve prices from ``state``, sampled every
@@ -390,14 +430,11 @@ class RecedingHorizonPlanner:
         rounded at the bound (``round_corners``); (a node beside the vehicle, inside both
         turning circles: straight ahead two turn radii first)."""
         pose = (state.x_m, state.y_m, state.psi_rad)
-        route, rest = np.array([self.exit_xy], dtype=float), 0.0
-        if self.way_home is not None:
-            leg = self.way_home.first_leg(pose[:2])
-            if leg is not None:
-                route, rest = self.way_home.route_from(leg[0]), leg[1]
+        routes, first, rest = self.route_home(pose[:2])
+        route = np.array([first], dtype=float) if routes is None else routes.route_from(first)
         first = (float(route[0, 0]), float(route[0, 1]))
         lead: list[dubins.Segment] = []
-        path = self.first_path(pose, first, rest)
+        path = self.first_path(pose, first, rest, routes)
         if path is None:
             lead = [dubins.Segment("S", 2.0 * self.turn_m)]
             path = dubins.to_point(dubins.end_pose(lead, pose, self.turn_m), first, self.turn_m)
