@@ -11,14 +11,15 @@ BENCH_STAMP := $(VENV)/.bench-installed
 help: ## List the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  %-12s %s\n", $$1, $$2}'
 
-$(STAMP): pyproject.toml
+# constraints.txt pins the versions the committed results were computed with
+$(STAMP): pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[dev,cluster,mavsdk]'
+	$(BIN)/python -m pip install -q -c constraints.txt -e '.[dev,cluster,mavsdk]'
 	touch $(STAMP)
 
 $(BENCH_STAMP): $(STAMP)
-	$(BIN)/python -m pip install -q -e '.[dev,cluster,bench]'
+	$(BIN)/python -m pip install -q -c constraints.txt -e '.[dev,cluster,bench]'
 	touch $(BENCH_STAMP)
 
 venv: $(STAMP) ## Create and fill .venv from pyproject.toml

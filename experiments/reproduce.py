@@ -116,16 +116,17 @@ job's config and scenario again to know which entries to verify."""
 
 def key_inputs_digest(name: str, results: Path) -> str:
     """sha256 over everything an experiment's run keys follow from: its name and results
-    folder, the package's code fingerprint, Hydra's and OmegaConf's versions, and every file
-    of ``conf/``, ``hydra_plugins/`` and ``examples/`` (the configs, the sweeper that adds
-    the scenario axis, the region files the configs name)."""
+    folder, the package's code fingerprint, the numerical libraries' versions, Hydra's and
+    OmegaConf's, and every file of ``conf/``, ``hydra_plugins/`` and ``examples/`` (the
+    configs, the sweeper that adds the scenario axis, the region files the configs name)."""
     import hydra
     import omegaconf
 
-    from uavcover.cache import code_fingerprint
+    from uavcover.cache import code_fingerprint, numeric_stack
 
     h = hashlib.sha256()
-    versions = (hydra.__version__, omegaconf.__version__)
+    stack = [f"{name}={version}" for name, version in sorted(numeric_stack().items())]
+    versions = (hydra.__version__, omegaconf.__version__, *stack)
     for part in (name, str(results.resolve()), code_fingerprint(), *versions):
         h.update(part.encode() + b"\0")
     for root in ("conf", "hydra_plugins", "examples"):

@@ -24,3 +24,30 @@ def test_the_rate_bound_does_not_matter_to_rhc_over_a_discrete_set():
     b = key("turn_rates=discrete", "turn_rates.bound_rad_s=0.2")
     assert a == b
     assert a != key("turn_rates=discrete", "tau=4")
+
+
+def test_a_run_is_keyed_by_the_numerical_libraries_it_runs_on(monkeypatch):
+    # a chaotic mission moves with a last-digit difference: another numpy is another run
+    import uavcover.cache as cache
+
+    before = key()
+    stack = {**cache.numeric_stack(), "numpy": "0.0.0"}
+    monkeypatch.setattr(cache, "numeric_stack", lambda: stack)
+    assert key() != before
+
+
+def test_the_venv_runs_the_versions_the_committed_results_were_computed_with():
+    """``make venv`` installs with constraints.txt: the committed results' run keys hold
+    only on those versions (a different venv re-flies every run)."""
+    from pathlib import Path
+
+    from uavcover.cache import NUMERIC_LIBRARIES, numeric_stack
+
+    pins = {}
+    for line in (Path(__file__).parent.parent / "constraints.txt").read_text().splitlines():
+        if "==" in line and not line.startswith("#"):
+            name, version = line.split("==")
+            pins[name.strip().lower()] = version.strip()
+    stack = numeric_stack()
+    for name in NUMERIC_LIBRARIES:
+        assert stack[name] == pins[name], f"{name} {stack[name]} here, {pins[name]} pinned"

@@ -1,7 +1,11 @@
 """The run cache: ``<results_dir>/runs/<key>/``, each entry verified before it is trusted.
 
 A run's key is a hash of everything that decides its outcome: the scenario (with the
-fields the formulation ignores left out), the simulator settings and the code itself.
+fields the formulation ignores left out), the simulator settings, the code itself and the
+versions of the numerical libraries it runs on (``numeric_stack``): the missions are chaotic,
+so a last-digit difference in one of them changes a mission from the step it first matters
+(the paper's mission at tau = 6 s covered 74.5 % on one set of versions and 67.7 % on
+another), and a cache filled on other versions is flown again rather than mixed in.
 
 An entry is built in a temporary folder beside the cache (``runs/.tmp-<key>-...``), its
 ``manifest.json`` written last (every file's name, size and sha256, and the row count of
@@ -51,8 +55,28 @@ def code_fingerprint() -> str:
     return h.hexdigest()[:16]
 
 
+NUMERIC_LIBRARIES = ("numpy", "scipy", "shapely", "numba", "llvmlite", "pandas", "pyproj")
+"""The libraries whose versions key a run (``numeric_stack``): those the planners, the
+geometry, the dynamics and the written files compute with."""
+
+
+@lru_cache(maxsize=1)
+def numeric_stack() -> dict[str, str]:
+    """The versions a run's numbers follow from: Python, the ``NUMERIC_LIBRARIES`` and the
+    GEOS library shapely is built on (it computes every area and distance)."""
+    import platform
+    from importlib.metadata import version
+
+    import shapely
+
+    stack = {"python": platform.python_version(), "geos": shapely.geos_version_string}
+    stack.update({name: version(name) for name in NUMERIC_LIBRARIES})
+    return stack
+
+
 def run_key(scenario: Scenario, sim: dict) -> str:
-    """Cache key of a run: the scenario, the simulator settings and the code version."""
+    """Cache key of a run: the scenario, the simulator settings, the code version and the
+    numerical libraries' (``numeric_stack``)."""
     s = dataclasses.asdict(scenario)
     st = s["settings"]
     rhc = st["rhc"]
@@ -68,7 +92,9 @@ def run_key(scenario: Scenario, sim: dict) -> str:
     if sim.get("kind") == "kinematic":  # the 6-DOF's own settings do not matter then
         sim = {k: v for k, v in sim.items() if k in ("kind", "export")}
     text = json.dumps(
-        {"scenario": s, "sim": sim, "code": code_fingerprint()}, sort_keys=True, default=str
+        {"scenario": s, "sim": sim, "code": code_fingerprint(), "stack": numeric_stack()},
+        sort_keys=True,
+        default=str,
     )
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
