@@ -121,35 +121,48 @@ def reproduce_walls(tmp: Path, cpus: int | None) -> None:
 
 def speedups(tmp: Path, cpus: int | None) -> None:
     """6-DOF missions per second per core, 2 bare processes over 1, and sweeps on 2 jobs
-    over 1 job (fig12 and fig14_15 at ``SCENARIOS`` scenarios per job)."""
+    over 1 job (fig12 and fig14_15 at ``SCENARIOS`` scenarios per job, each timed twice in
+    the order ``SPEEDUP_ORDER``)."""
     _missions(6.0)  # warm: the first missions in a process load numba's cache
     per_core = 3.0 / min(_missions(6.0) for _ in range(2))
     emit("sixdof_missions_per_s_per_core", per_core, "1/s", tau_s=6.0, cpus=cpus)
     emit("bare_processes_speedup_2_over_1", parallel_ceiling(), "x", cpus=cpus)
     for experiment, runs in (("fig12", 27 * SCENARIOS), ("fig14_15", 18 * SCENARIOS)):
-        walls = {}
-        for jobs in (1, 2):
-            out = tmp / f"{experiment}_jobs{jobs}"
-            walls[jobs] = timed(
-                [
-                    UAVCOVER,
-                    "-m",
-                    f"experiment={experiment}",
-                    f"scenario.count={SCENARIOS}",
-                    f"hydra.launcher.n_jobs={jobs}",
-                    f"results_dir={out}",
-                    f"hydra.sweep.dir={out / 'multirun'}",
-                ]
+        walls: dict[int, list[float]] = {1: [], 2: []}
+        for k, jobs in enumerate(SPEEDUP_ORDER):  # 1, 2, 2, 1: a drift in the machine's
+            out = tmp / f"{experiment}_jobs{jobs}_{k}"  # speed weighs on both alike
+            walls[jobs].append(
+                timed(
+                    [
+                        UAVCOVER,
+                        "-m",
+                        f"experiment={experiment}",
+                        f"scenario.count={SCENARIOS}",
+                        f"hydra.launcher.n_jobs={jobs}",
+                        f"results_dir={out}",
+                        f"hydra.sweep.dir={out / 'multirun'}",
+                    ]
+                )
             )
-        emit(f"sweep_{experiment}_wall_1_job", walls[1], "s", runs=runs)
-        emit(f"sweep_{experiment}_wall_2_jobs", walls[2], "s", runs=runs)
+        pairs = [one / two for one, two in zip(walls[1], walls[2], strict=True)]  # adjacent
+        emit(f"sweep_{experiment}_wall_1_job", sum(walls[1]) / len(walls[1]), "s", runs=runs)
+        emit(f"sweep_{experiment}_wall_2_jobs", sum(walls[2]) / len(walls[2]), "s", runs=runs)
         emit(
             f"sweep_{experiment}_speedup_2_over_1_jobs",
-            walls[1] / walls[2],
+            sum(walls[1]) / sum(walls[2]),
             "x",
             target=">= 1.8",
+            pairs=[round(p, 3) for p in pairs],
             cpus=cpus,
         )
+
+
+SPEEDUP_ORDER = (1, 2, 2, 1)
+"""The sweeps timed for a 2-over-1 speed-up, in this order: each one-job sweep beside a
+two-job one, and the pairs' middle at the same moment, so that the machine's speed drifting
+during the run (a shared machine's per-core speed moved by 20 % from one sweep to the next)
+weighs on both sides alike. The speed-up is the ratio of the sums; ``pairs`` gives the two
+adjacent pairs' ratios."""
 
 
 if __name__ == "__main__":
