@@ -125,7 +125,7 @@ def key_inputs_digest(name: str, results: Path) -> str:
     from uavcover.cache import code_fingerprint, numeric_stack
 
     h = hashlib.sha256()
-    stack = [f"{name}={version}" for name, version in sorted(numeric_stack().items())]
+    stack = [f"{lib}={version}" for lib, version in sorted(numeric_stack().items())]
     versions = (hydra.__version__, omegaconf.__version__, *stack)
     for part in (name, str(results.resolve()), code_fingerprint(), *versions):
         h.update(part.encode() + b"\0")
