@@ -26,8 +26,6 @@ import sys
 import time
 from pathlib import Path
 
-import pandas as pd
-
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 EXPERIMENTS = (
@@ -200,6 +198,8 @@ def up_to_date(name: str, results: Path) -> int:
     csv = results / f"{name}.csv"
     if not csv.exists():
         return 0
+    import pandas as pd  # here, not above: uavcover must load numpy first (``arithmetic``)
+
     rows = pd.read_csv(csv)
     if rows.empty or (rows["status"] != "ok").any():
         return 0
@@ -378,6 +378,8 @@ def _reproduce(args) -> int:
         if status != 0:
             unfinished.add(name)
             csv = args.results / f"{name}.csv"
+            import pandas as pd
+
             rows = pd.read_csv(csv) if csv.exists() else pd.DataFrame()
             bad = rows[rows["status"] != "ok"] if len(rows) else rows
             failed += [f"{name} {r.overrides}: {r.error}" for r in bad.itertuples()] or [

@@ -1,5 +1,9 @@
 """The run cache's key: what decides a run's outcome changes it, what does not leaves it."""
 
+import json
+import os
+
+import pytest
 from conftest import compose_config
 
 from uavcover.cache import run_key
@@ -51,3 +55,27 @@ def test_the_venv_runs_the_versions_the_committed_results_were_computed_with():
     stack = numeric_stack()
     for name in NUMERIC_LIBRARIES:
         assert stack[name] == pins[name], f"{name} {stack[name]} here, {pins[name]} pinned"
+
+
+def test_the_arithmetic_is_pinned_where_it_can_be():
+    """On an x86-64 machine with AVX2, importing uavcover before numpy pins OpenBLAS's
+    kernels and numpy's SIMD (``arithmetic``): a machine with AVX-512 then computes what an
+    AVX2 one does, and the run keys say so. Checked in a fresh process, as a run starts."""
+    import subprocess
+    import sys
+
+    from uavcover import arithmetic
+
+    code = (
+        "import uavcover, os, json; from uavcover import arithmetic as a; "
+        "print(json.dumps([a.state(), os.environ.get('OPENBLAS_CORETYPE'), "
+        "os.environ.get('NPY_DISABLE_CPU_FEATURES')]))"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in arithmetic.PINS}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    state, core, disabled = json.loads(out.stdout)
+    if not (arithmetic.platform.machine() in ("x86_64", "AMD64") and arithmetic._has_avx2()):
+        pytest.skip("not an x86-64 machine with AVX2: the arithmetic is not pinned")
+    assert (core, disabled) == (arithmetic.OPENBLAS_CORE, arithmetic.NUMPY_DISABLED)
+    assert set(state["openblas"].split(",")) == {arithmetic.OPENBLAS_CORE}
+    assert state["numpy_simd"] == "AVX2"

@@ -63,14 +63,18 @@ geometry, the dynamics and the written files compute with."""
 @lru_cache(maxsize=1)
 def numeric_stack() -> dict[str, str]:
     """The versions a run's numbers follow from: Python, the ``NUMERIC_LIBRARIES`` and the
-    GEOS library shapely is built on (it computes every area and distance)."""
+    GEOS library shapely is built on (it computes every area and distance), and the
+    arithmetic the CPU gives them (``arithmetic.state``: OpenBLAS's kernels, numpy's SIMD)."""
     import platform
     from importlib.metadata import version
 
     import shapely
 
+    from .arithmetic import state
+
     stack = {"python": platform.python_version(), "geos": shapely.geos_version_string}
     stack.update({name: version(name) for name in NUMERIC_LIBRARIES})
+    stack["arithmetic"] = ", ".join(f"{k} {v}" for k, v in state().items())
     return stack
 
 
