@@ -64,3 +64,25 @@ def test_to_point_length_is_the_best_dubins_path_over_arrival_headings():
 
 def test_to_point_length_straight_ahead_is_the_distance():
     assert to_point_length((0.0, 0.0, 0.0), (250.0, 0.0), 30.0) == pytest.approx(250.0)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_many_pairs_at_once_price_as_one_at_a_time(seed):
+    """``shortest_lengths`` (vectorised) gives ``shortest_segments``' turning and straight
+    lengths, pair by pair, on random poses and on the lane turns a survey flies."""
+    from uavcover.dubins import shortest_lengths, shortest_segments
+
+    rng = np.random.default_rng(seed)
+    n = 400
+    starts = np.column_stack([rng.uniform(-300, 300, (n, 2)), rng.uniform(-7, 7, n)])
+    goals = np.column_stack([rng.uniform(-300, 300, (n, 2)), rng.uniform(-7, 7, n)])
+    starts[:20], goals[:20] = (0.0, 0.0, 0.0), (0.0, 98.0, math.pi)  # a U-turn between lanes
+    goals[20:40] = (150.0, 0.0, 0.0)  # straight ahead for some
+    starts[20:40] = (0.0, 0.0, 0.0)
+    radius = rng.uniform(10, 80)
+    turning, straight = shortest_lengths(starts, goals, radius)
+    for i in range(n):
+        word, lengths = shortest_segments(tuple(starts[i]), tuple(goals[i]), radius)
+        turns = sum(v for k, v in zip(word, lengths, strict=True) if k != "S")
+        assert turning[i] == pytest.approx(turns, abs=1e-9)
+        assert straight[i] == pytest.approx(sum(lengths) - turns, abs=1e-9)

@@ -11,7 +11,16 @@ from conftest import compose_config, run_cli
 from uavcover.cli import run_mission_from_config
 from uavcover.export import read_plan_waypoints
 from uavcover.params import ParameterError
-from uavcover.planners.lanes import covered_m2, lane_cells, swept
+from uavcover.planners.lanes import (
+    Estimate,
+    Layout,
+    Prices,
+    Tour,
+    covered_m2,
+    fit,
+    lane_cells,
+    swept,
+)
 from uavcover.regions import EXAMPLES_DIR, LocalFrame, load_area
 
 R = 50.0
@@ -364,3 +373,64 @@ def test_boustrophedon_ranks_directions_by_what_the_whole_sampled_path_sees(monk
         assert lanes - 1.0 <= score <= area + 1e-6
     assert any(score > lanes * 1.05 for score, lanes, _ in scores)  # the connections count
     assert result.summary()["end_reason"] == "exit"
+
+
+def _comb_layout():
+    """A comb-shaped field with a zone beside it, its lanes along x in the tour's order, and
+    the estimate of flying them from an entry to an exit (the 0.3142 rad/s turn radius)."""
+    from uavcover.airspace import Airspace
+
+    field = shapely.box(0, 0, 1200, 900).difference(
+        shapely.union_all([shapely.box(200 + 300 * i, 300, 300 + 300 * i, 900) for i in range(3)])
+    )
+    zone = shapely.box(520, 100, 560, 140)
+    airspace = Airspace(zone, 10.0, 45.3)
+    area = field.difference(zone.buffer(60.0))
+    entry, exit_xy = (10.0, 10.0, 0.5), (1190.0, 10.0)
+    cells = lane_cells(area, 0.0, R, 2 * R * 0.98, 50.0)
+    prices = Prices(1.0, 1.3, 45.3)
+    order, options = Tour(cells, entry, exit_xy, prices, airspace).best()
+    layout = Layout([cells[i] for i in order], options)
+    return field, layout, Estimate(entry, exit_xy, prices, airspace)
+
+
+def test_a_tour_cut_after_any_leg_is_priced_as_the_sum_of_its_steps_and_the_way_home():
+    """The estimate splits a flight into one step per leg and the leg home, so the cost of
+    the tour cut after leg k is the first k steps plus the way home from leg k's end."""
+    from dataclasses import replace
+
+    _, layout, estimate = _comb_layout()
+    legs = layout.legs()
+    assert len(legs) > 6
+    steps, homes = estimate.steps(legs), estimate.homes(legs)
+    assert np.all(steps > 0) and np.all(homes > 0)
+    for k in range(1, len(legs) + 1):
+        cut = estimate(replace(layout, cut=k))
+        assert cut == pytest.approx(steps[:k].sum() + homes[k - 1], rel=1e-12)
+    # each step costs at least its leg's straight metres and its turn at the straight price
+    lengths = np.array([leg.length_m for leg in legs])
+    assert np.all(steps >= lengths - 1e-9)
+
+
+@pytest.mark.parametrize("share", [0.3, 0.6, 0.9])
+def test_fit_spends_the_limit_without_passing_it(share):
+    """What ``fit`` flies costs at most the limit, and the least shortening that fits is
+    found: a metre less of it would not fit; what it chose covers at least what the other
+    way of spending the budget covers."""
+    from dataclasses import replace
+
+    from uavcover.planners.lanes import SHORTEN_TOLERANCE_M, _cut, _shortening
+
+    field, layout, estimate = _comb_layout()
+    limit = share * estimate(layout)
+    chosen = fit(layout, limit, estimate, field, R)
+    assert estimate(chosen) <= limit
+    d = _shortening(layout, limit, estimate)
+    if d is not None:
+        assert estimate(replace(layout, shortened_m=d)) <= limit
+        assert estimate(replace(layout, shortened_m=max(d - SHORTEN_TOLERANCE_M, 0.0))) > limit
+    cut = _cut(layout, limit, estimate)
+    assert cut is not None and estimate(cut) <= limit
+    others = [replace(layout, shortened_m=d)] if d is not None else []
+    best_other = max(covered_m2(lay.legs(), R, field) for lay in [cut, *others])
+    assert covered_m2(chosen.legs(), R, field) == pytest.approx(best_other)

@@ -75,6 +75,7 @@ class Airspace:
             )
         self._to_goal: dict[tuple[float, float], np.ndarray] = {}
         self._apsp: np.ndarray | None = None
+        self._pairs: dict[tuple[float, float, float, float], float] = {}
 
     @classmethod
     def build(cls, scenario: Scenario) -> Airspace:
@@ -191,25 +192,39 @@ class Airspace:
 
             self._to_goal[key] = dijkstra(self.visibility_graph(nodes), indices=0)[1:]
         to_goal = self._to_goal[key]
-        n, m = len(points), len(self._nodes)
-        out = np.where(self._visible(points, np.broadcast_to(g, points.shape)), direct, np.inf)
-        if m == 0:
+        m = len(self._nodes)
+        seen = self._visible(points, np.broadcast_to(g, points.shape))
+        out = np.where(seen, direct, np.inf)
+        hidden = points[~seen]  # where the straight line is clear it is the shortest
+        if m == 0 or len(hidden) == 0:
             return out
-        a = np.repeat(points, m, axis=0)
+        n = len(hidden)
+        a = np.repeat(hidden, m, axis=0)
         b = np.tile(self._nodes, (n, 1))
         via = np.where(self._visible(a, b), np.hypot(*(a - b).T), np.inf).reshape(n, m)
-        return np.minimum(out, (via + to_goal[None, :]).min(axis=1))
+        out[~seen] = (via + to_goal[None, :]).min(axis=1)
+        return out
 
     def route_lengths(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Route lengths from a[i] to b[i], (n,) [m] (as ``pairwise``, pair by pair)."""
+        """Route lengths from a[i] to b[i], (n,) [m] (as ``pairwise``, pair by pair).
+
+        Each pair's length is kept (``_pairs``): a lane layout's search prices the same leg
+        ends again and again."""
         a, b = np.atleast_2d(a).astype(float), np.atleast_2d(b).astype(float)
         direct = np.hypot(*(a - b).T)
         if self.keep_out is None:
             return direct
-        seen = self._visible(a, b)
-        out = direct.copy()
-        for i in np.flatnonzero(~seen):
-            out[i] = self.pairwise(a[i : i + 1], b[i : i + 1])[0, 0]
+        keys = [(*p, *q) for p, q in zip(a.tolist(), b.tolist(), strict=True)]
+        known = [self._pairs.get(k) for k in keys]
+        todo = np.array([i for i, v in enumerate(known) if v is None], dtype=np.intp)
+        out = np.array([np.nan if v is None else v for v in known])
+        if len(todo):
+            found = np.where(self._visible(a[todo], b[todo]), direct[todo], np.nan)
+            for i in np.flatnonzero(np.isnan(found)):
+                j = todo[i]
+                found[i] = self.pairwise(a[j : j + 1], b[j : j + 1])[0, 0]
+            out[todo] = found
+            self._pairs.update(zip((keys[j] for j in todo), found.tolist(), strict=True))
         return out
 
     def pairwise(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:

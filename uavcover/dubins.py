@@ -116,6 +116,58 @@ def shortest_segments(start, goal, radius_m: float) -> tuple[str, tuple[float, f
     return min(_scaled(start, goal, radius_m), key=lambda wl: sum(wl[1]))
 
 
+def shortest_lengths(starts: np.ndarray, goals: np.ndarray, radius_m: float):
+    """``shortest_segments`` of many pose pairs at once ((n, 3) each): the shortest word's
+    turning and straight lengths [m], (n,) each, by the same closed forms (the first of
+    equally short words in ``_words``' order, as there)."""
+    starts, goals = np.atleast_2d(starts).astype(float), np.atleast_2d(goals).astype(float)
+    dx, dy = (goals[:, 0] - starts[:, 0]) / radius_m, (goals[:, 1] - starts[:, 1]) / radius_m
+    d = np.hypot(dx, dy)
+    theta = np.where(d > 0, np.arctan2(dy, dx), 0.0)
+    alpha, beta = np.mod(starts[:, 2] - theta, TWO_PI), np.mod(goals[:, 2] - theta, TWO_PI)
+    sa, sb, ca, cb = np.sin(alpha), np.sin(beta), np.cos(alpha), np.cos(beta)
+    cab = np.cos(alpha - beta)
+    inf = np.full_like(d, np.inf)
+    turn, straight = [], []  # per word: its turning and straight lengths (normalised)
+    with np.errstate(invalid="ignore"):
+        p2 = 2 + d * d - 2 * cab + 2 * d * (sa - sb)  # LSL
+        tmp = np.arctan2(cb - ca, d + sa - sb)
+        turn.append(np.mod(-alpha + tmp, TWO_PI) + np.mod(beta - tmp, TWO_PI))
+        straight.append(np.where(p2 >= 0, np.sqrt(p2), inf))
+        p2 = 2 + d * d - 2 * cab + 2 * d * (sb - sa)  # RSR
+        tmp = np.arctan2(ca - cb, d - sa + sb)
+        turn.append(np.mod(alpha - tmp, TWO_PI) + np.mod(-beta + tmp, TWO_PI))
+        straight.append(np.where(p2 >= 0, np.sqrt(p2), inf))
+        p2 = -2 + d * d + 2 * cab + 2 * d * (sa + sb)  # LSR
+        p = np.sqrt(np.maximum(p2, 0.0))
+        tmp = np.arctan2(-ca - cb, d + sa + sb) - np.arctan2(-2.0, p)
+        turn.append(np.mod(-alpha + tmp, TWO_PI) + np.mod(-np.mod(beta, TWO_PI) + tmp, TWO_PI))
+        straight.append(np.where(p2 >= 0, p, inf))
+        p2 = d * d - 2 + 2 * cab - 2 * d * (sa + sb)  # RSL
+        p = np.sqrt(np.maximum(p2, 0.0))
+        tmp = np.arctan2(ca + cb, d - sa - sb) - np.arctan2(2.0, p)
+        turn.append(np.mod(alpha - tmp, TWO_PI) + np.mod(beta - tmp, TWO_PI))
+        straight.append(np.where(p2 >= 0, p, inf))
+        tmp = (6 - d * d + 2 * cab + 2 * d * (sa - sb)) / 8  # RLR
+        p = np.mod(TWO_PI - np.arccos(np.clip(tmp, -1, 1)), TWO_PI)
+        t = np.mod(alpha - np.arctan2(ca - cb, d - sa + sb) + p / 2, TWO_PI)
+        turn.append(np.where(np.abs(tmp) <= 1, t + p + np.mod(alpha - beta - t + p, TWO_PI), inf))
+        straight.append(np.zeros_like(d))
+        tmp = (6 - d * d + 2 * cab + 2 * d * (sb - sa)) / 8  # LRL
+        p = np.mod(TWO_PI - np.arccos(np.clip(tmp, -1, 1)), TWO_PI)
+        t = np.mod(-alpha - np.arctan2(ca - cb, d + sa - sb) + p / 2, TWO_PI)
+        turn.append(
+            np.where(
+                np.abs(tmp) <= 1, t + p + np.mod(np.mod(beta, TWO_PI) - alpha - t + p, TWO_PI), inf
+            )
+        )
+        straight.append(np.zeros_like(d))
+    turn, straight = np.array(turn), np.array(straight)
+    best = np.argmin(turn + straight, axis=0)  # the first of equal minima
+    k = np.arange(len(d))
+    return turn[best, k] * radius_m, straight[best, k] * radius_m
+
+
 def advance(pose, kind: str, s: np.ndarray | float, radius_m: float):
     """Poses after arc length ``s`` along one segment from ``pose``."""
     x, y, th = pose

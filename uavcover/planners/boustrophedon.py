@@ -21,12 +21,14 @@ from shapely.geometry.base import BaseGeometry
 from ..params import ParameterError
 from .base import PlannerSpec
 from .follower import SurveyPlanner
-from .lanes import Layout, Leg, Prices, Tour, fit, lane_cells, layout_cost, swept
+from .lanes import Estimate, Layout, Leg, Prices, Tour, fit, lane_cells, swept
 from .survey import SAMPLE_M, PatternBuilder, RefPath, SurveySettings, allowed_area
 
-COARSE_STEP_DEG = 15
-"""Lane directions tried first, every this many degrees (plus the area's hull edges and the
-direction with the fewest lanes); the best two are then refined +-5 deg around."""
+STEP_DEG = 5
+"""Lane directions tried, every this many degrees (plus the area's hull edges and the
+direction with the fewest lanes). The coverage a direction's layout reaches is rugged in
+the direction: on a field cut up by zones, 5 deg can move it by 15 points, so a fine fan
+finds more than a coarse one refined round its best."""
 
 REFITS = 6
 """Times a layout is refitted when its sampled path's cost (routed connections, turns, the
@@ -35,8 +37,9 @@ leg home) misses the budget by more than ``FIT_TOLERANCE``."""
 FIT_TOLERANCE = 0.004
 """How far below the budget's limit a fitted path may end [-]."""
 
-FINALISTS = 3
-"""Lane directions whose layouts are sampled and fitted for real (the best estimates)."""
+FINALISTS = 5
+"""Lane directions whose layouts are sampled and fitted for real (the best estimates: the
+ranking's sample, fitted on the estimate's prices, can be off by a few points)."""
 
 
 def sweep_angle(area: BaseGeometry) -> float:
@@ -51,9 +54,10 @@ def sweep_angle(area: BaseGeometry) -> float:
 
 
 def candidate_angles(area: BaseGeometry) -> list[float]:
-    """Directions worth a layout [deg in 0..180): a coarse fan, the directions of the area's
-    convex hull edges (lanes along a field's straight sides) and the fewest-lanes one."""
-    degs = set(range(0, 180, COARSE_STEP_DEG))
+    """Directions worth a layout [deg in 0..180): a fan every ``STEP_DEG``, the directions of
+    the area's convex hull edges (lanes along a field's straight sides) and the fewest-lanes
+    one."""
+    degs = set(range(0, 180, STEP_DEG))
     hull = shapely.get_coordinates(area.convex_hull.exterior)
     d = np.diff(hull, axis=0)
     lengths = np.hypot(d[:, 0], d[:, 1])
@@ -84,9 +88,8 @@ class BoustrophedonPlanner(SurveyPlanner):
             straight, turning = builder.budget.per_metre(math.radians(deg))
             return Prices(straight, turning, builder.radius_m)
 
-        def estimate_at(deg: float):
-            prices = prices_at(deg)
-            return lambda layout: layout_cost(layout, entry, sc.exit_xy, prices, airspace)
+        def estimate_at(deg: float) -> Estimate:
+            return Estimate(entry, sc.exit_xy, prices_at(deg), airspace)
 
         beside = allowed_area(region, airspace, 0.0, self.FILL_FRACTION)  # the margin off
 
@@ -98,33 +101,34 @@ class BoustrophedonPlanner(SurveyPlanner):
             ahead = swept(airspace.keep_out, math.radians(deg), builder.radius_m)
             return shapely.difference(beside, ahead)
 
-        def layout_at(deg: float, limit: float) -> tuple[float, Layout] | None:
+        def layout_at(deg: float) -> Layout | None:
+            """The whole layout along deg: its cells in the tour's order."""
             cells = lane_cells(
                 area_at(deg), math.radians(deg), r, spacing, self.settings.min_lane_m, inset
             )
             if not cells:
                 return None
             order, options = Tour(cells, entry, sc.exit_xy, prices_at(deg), airspace).best()
-            full = Layout([cells[i] for i in order], options)
-            chosen = fit(full, limit, estimate_at(deg), region, r)
-            return self._seen(chosen, builder, entry), chosen
+            return Layout([cells[i] for i in order], options)
 
         if self.settings.sweep_angle_deg is not None:
-            tried = {self.settings.sweep_angle_deg: layout_at(self.settings.sweep_angle_deg, limit)}
+            degs = [self.settings.sweep_angle_deg]
         else:
-            tried = {d: layout_at(d, limit) for d in candidate_angles(area)}
-            ranked = sorted(((v[0], d) for d, v in tried.items() if v is not None), reverse=True)
-            for d in sorted({(d + k) % 180.0 for _, d in ranked[:2] for k in (-5, 5)}):
-                if d not in tried:
-                    tried[d] = layout_at(d, limit)
-        options = [(v[0], d) for d, v in tried.items() if v is not None]
-        if not options:
+            degs = candidate_angles(area)
+        whole = {d: layout_at(d) for d in degs}
+        whole = {d: lay for d, lay in whole.items() if lay is not None}
+        if not whole:
             return builder.finish([], entry, 0), []
-        ranked = sorted(options, reverse=True)[:FINALISTS]
+        # every direction's layout fitted to the budget on the estimate, ranked by what its
+        # sampled path sees; the best few then fitted to the budget on the sampled path
+        fitted = {d: fit(lay, limit, estimate_at(d), region, r) for d, lay in whole.items()}
+        ranked = sorted(
+            ((self._seen(lay, builder, entry), d) for d, lay in fitted.items()), reverse=True
+        )[:FINALISTS]
         best, error = None, None
         for _, deg in ranked:  # the finalists sampled and fitted to the budget for real
             try:
-                path, layout = self._fitted(tried[deg][1], builder, entry, estimate_at(deg))
+                path, layout = self._fitted(fitted[deg], builder, entry, estimate_at(deg))
             except ParameterError as ex:  # its last lane leaves no way home: the next one
                 error = error or ex
                 continue
@@ -212,7 +216,7 @@ def _path_coverage(path: RefPath, radius_m: float, region: BaseGeometry) -> floa
 
 def _xy_coverage(x: np.ndarray, y: np.ndarray, radius_m: float, region: BaseGeometry) -> float:
     """Area of the region a footprint of ``radius_m`` along the samples covers [m^2]."""
-    line = shapely.LineString(np.column_stack([x, y])).simplify(0.5)
+    line = shapely.LineString(np.column_stack([x, y])).simplify(0.5, preserve_topology=False)
     return float(shapely.intersection(shapely.buffer(line, radius_m, quad_segs=8), region).area)
 
 

@@ -328,25 +328,54 @@ class Tour:
         return order, self.cost(order)[1]
 
 
-def layout_cost(layout: Layout, entry, exit_xy, prices: Prices, airspace: Airspace) -> float:
-    """The estimated cost of flying a layout from the entry to the exit."""
-    legs = layout.legs()
-    if not legs:
-        return prices.straight * float(airspace.pairwise([entry[:2]], [exit_xy])[0, 0])
-    cost = prices.legs(legs)
-    ends = np.array([[leg.x1, leg.y1] for leg in legs])
-    starts = np.array([[leg.x0, leg.y0] for leg in legs])
-    # transits between cells (where consecutive legs are not a turn inside a cell)
-    a = np.vstack([[entry[:2]], ends])
-    b = np.vstack([starts, [exit_xy]])
-    straight = np.hypot(*(a - b).T)
-    routed = airspace.route_lengths(a, b)
-    detour = np.where(np.isfinite(routed), routed - straight, np.inf)
-    cost += prices.dubins(entry, legs[0].start) + prices.straight * float(detour[0])
-    cost += prices.straight * float(detour[1:-1].sum())
-    home = dubins.to_point_length(legs[-1].end, exit_xy, prices.radius_m)
-    cost += prices.turning * (home - straight[-1]) + prices.straight * (straight[-1] + detour[-1])
-    return float(cost)
+@dataclass(frozen=True)
+class Estimate:
+    """The estimated cost of flying a layout from the entry to the exit (the budget's
+    prices): its legs, the Dubins turns between them, the transits' detours round the
+    zones and the leg home. The flight splits into one step per leg (from the end of the
+    previous leg, or the entry, to this leg's end) and the leg home from where it stops, so
+    a tour cut after any leg is priced from one pass (``steps`` and ``homes``)."""
+
+    entry: tuple
+    exit_xy: tuple
+    prices: Prices
+    airspace: Airspace
+
+    def __call__(self, layout: Layout) -> float:
+        return self.of_legs(layout.legs())
+
+    def of_legs(self, legs: list[Leg]) -> float:
+        if not legs:
+            direct = self.airspace.distance_to(self.exit_xy, np.asarray([self.entry[:2]]))[0]
+            return self.prices.straight * float(direct)
+        return float(self.steps(legs).sum() + self.homes(legs[-1:])[0])
+
+    def steps(self, legs: list[Leg]) -> np.ndarray:
+        """Each leg's step: the turn and transit to it from the previous leg's end (or the
+        entry) and the leg itself, (n,)."""
+        p = self.prices
+        starts = np.array([[leg.x0, leg.y0] for leg in legs])
+        ends = np.array([[leg.x1, leg.y1] for leg in legs])
+        a = np.vstack([[self.entry[:2]], ends[:-1]])
+        straight = np.hypot(*(a - starts).T)
+        detour = self.airspace.route_lengths(a, starts) - straight  # inf where no route
+        heading = np.array([leg.heading for leg in legs])
+        poses_from = np.vstack([self.entry, np.column_stack([ends[:-1], heading[:-1]])])
+        turning, flat = dubins.shortest_lengths(
+            poses_from, np.column_stack([starts, heading]), p.radius_m
+        )
+        lengths = np.array([leg.length_m for leg in legs])
+        return p.turning * turning + p.straight * (flat + detour + lengths)
+
+    def homes(self, legs: list[Leg]) -> np.ndarray:
+        """The leg home from each leg's end: the turn towards the exit, then straight or
+        routed round the zones, (n,)."""
+        p = self.prices
+        ends = np.array([[leg.x1, leg.y1] for leg in legs])
+        straight = np.hypot(ends[:, 0] - self.exit_xy[0], ends[:, 1] - self.exit_xy[1])
+        routed = self.airspace.distance_to(self.exit_xy, ends)  # the exit's routes kept
+        turn = np.array([dubins.to_point_length(leg.end, self.exit_xy, p.radius_m) for leg in legs])
+        return p.turning * (turn - straight) + p.straight * routed
 
 
 def covered_m2(legs: list[Leg], radius_m: float, region: BaseGeometry) -> float:
@@ -357,44 +386,119 @@ def covered_m2(legs: list[Leg], radius_m: float, region: BaseGeometry) -> float:
     return float(shapely.intersection(shapely.buffer(lines, radius_m, quad_segs=4), region).area)
 
 
-def fit(layout: Layout, limit: float, cost, region, radius_m: float) -> Layout:
+SHORTEN_TOLERANCE_M = 1.0
+"""How close ``fit`` finds the shortening that spends the budget [m of each lane] (the
+sampled path is refitted to the budget after; ``BoustrophedonPlanner._fitted``)."""
+
+SPEND_TOLERANCE = 1e-3
+"""``fit`` stops shortening once the estimate spends the limit to within this fraction."""
+
+
+def fit(layout: Layout, limit: float, estimate: Estimate, region, radius_m: float) -> Layout:
     """What of a layout to fly within ``limit``: all of it, every lane shortened by the same
-    length, or the tour cut short; the one whose lanes cover the most. ``cost(layout)`` is
-    the estimate of the whole flight."""
-    if cost(layout) <= limit:
+    length, or the tour cut short; the one whose lanes cover the most. ``estimate(layout)``
+    is the estimate of the whole flight."""
+    if estimate(layout) <= limit:
         return layout
     choices = []
-    longest = max((leg.length_m for c in layout.cells for leg in c.legs), default=0.0)
-    lo, hi = 0.0, longest
-    if cost(replace(layout, shortened_m=hi)) <= limit:
-        for _ in range(30):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (lo, mid) if cost(replace(layout, shortened_m=mid)) <= limit else (mid, hi)
-            if hi - lo < 0.5:
-                break
-        choices.append(replace(layout, shortened_m=hi))
-    n = len(layout.legs())
-    k_lo, k_hi = 0, n  # the most whole legs that fit, then the fraction of the next
-    while k_hi - k_lo > 1:
-        mid = (k_lo + k_hi) // 2
-        k_lo, k_hi = (mid, k_hi) if cost(replace(layout, cut=mid)) <= limit else (k_lo, mid)
-    if k_lo >= 0:
-        f_lo, f_hi = 0.0, 1.0
-        for _ in range(12):
-            mid = 0.5 * (f_lo + f_hi)
-            ok = cost(replace(layout, cut=k_lo + 1, cut_fraction=mid)) <= limit
-            f_lo, f_hi = (mid, f_hi) if ok else (f_lo, mid)
-        if k_lo + 1 <= n and f_lo > 0:
-            choices.append(replace(layout, cut=k_lo + 1, cut_fraction=f_lo))
-        elif k_lo > 0:
-            choices.append(replace(layout, cut=k_lo))
+    shortened = _shortening(layout, limit, estimate)
+    if shortened is not None:
+        choices.append(replace(layout, shortened_m=shortened))
+    cut = _cut(layout, limit, estimate)
+    if cut is not None:
+        choices.append(cut)
     if not choices:
         return replace(layout, cut=0)
     return max(choices, key=lambda lay: covered_m2(lay.legs(), radius_m, region))
 
 
+def _shortening(layout: Layout, limit: float, estimate: Estimate) -> float | None:
+    """The least shortening of every lane that fits ``limit`` [m]: to within
+    ``SHORTEN_TOLERANCE_M``, or once the flight spends the limit to within
+    ``SPEND_TOLERANCE``; None if even the longest lane's length does not fit.
+
+    The cost falls with the shortening about linearly (each leg saves its straight metres)
+    and steps down where a lane drops out with its turns. The bracket starts from that
+    slope's line and its secant past it, then closes by the Illinois variant of false
+    position (a bracket that keeps the answer inside), bisecting where a step stalls it."""
+    longest = max((leg.length_m for c in layout.cells for leg in c.legs), default=0.0)
+
+    def excess(d: float) -> float:
+        return estimate(replace(layout, shortened_m=d)) - limit
+
+    lo, f_lo = 0.0, excess(0.0)  # > 0 (fit checked)
+    hi, f_hi = longest, None
+    legs = sum(len(c.legs) for c in layout.cells)
+    d = f_lo / max(legs * estimate.prices.straight, 1e-12) if np.isfinite(f_lo) else longest
+    for _ in range(2):  # the slope's line, then the secant through it (1.5x, to get past)
+        if not lo < d < hi:
+            break
+        f_d = excess(d)
+        if f_d <= 0:
+            hi, f_hi = d, f_d
+            break
+        d_next = d + 1.5 * (d - lo) * f_d / max(f_lo - f_d, 1e-12) if f_lo > f_d else hi
+        lo, f_lo, d = d, f_d, d_next
+    if f_hi is None:
+        f_hi = excess(hi)
+        if f_hi > 0:
+            return None
+    w_lo, w_hi, kept = f_lo, f_hi, 0  # the ends' weights for the next secant
+    for _ in range(40):
+        if hi - lo < SHORTEN_TOLERANCE_M or -f_hi <= SPEND_TOLERANCE * limit:
+            break
+        if kept == 2 or not np.isfinite(w_lo) or w_lo == w_hi:
+            mid, kept = 0.5 * (lo + hi), 0  # a stalled secant (a step in the cost): bisect
+        else:
+            mid = (lo * w_hi - hi * w_lo) / (w_hi - w_lo)
+            mid = min(max(mid, lo + 0.1 * SHORTEN_TOLERANCE_M), hi - 0.1 * SHORTEN_TOLERANCE_M)
+        f_mid = excess(mid)
+        if f_mid <= 0:
+            hi, f_hi, w_hi = mid, f_mid, f_mid
+            w_lo = 0.5 * w_lo if kept < 0 else w_lo
+            kept = -1 if kept >= 0 else 2  # the low end kept twice: bisect next
+        else:
+            lo, f_lo, w_lo = mid, f_mid, f_mid
+            w_hi = 0.5 * w_hi if kept > 0 and kept != 2 else w_hi
+            kept = 1 if kept <= 0 else 2
+    return hi
+
+
+def _cut(layout: Layout, limit: float, estimate: Estimate) -> Layout | None:
+    """The tour cut where the budget runs out: the most whole legs whose flight (the leg
+    home included) fits ``limit``, then as much of the next leg as still fits."""
+    legs = layout.legs()
+    if not legs:
+        return None
+    steps, homes = estimate.steps(legs), estimate.homes(legs)
+    totals = np.cumsum(steps) + homes  # the flight cut after each leg
+    fits = np.flatnonzero(totals <= limit)
+    k = int(fits[-1]) + 1 if fits.size else 0  # whole legs flown
+    if k >= len(legs):
+        return None  # everything fits (not reached: fit checked the whole layout)
+    before = float(np.sum(steps[:k]))
+    leg = legs[k]
+    whole = steps[k] - estimate.prices.straight * leg.length_m  # the turn and transit to it
+
+    def total(f: float) -> float:
+        part = Leg(leg.x0, leg.y0, leg.x0 + f * (leg.x1 - leg.x0), leg.y0 + f * (leg.y1 - leg.y0))
+        home = estimate.homes([part])[0]
+        return before + whole + estimate.prices.straight * part.length_m + home
+
+    f_lo, f_hi = 0.0, 1.0
+    for _ in range(12):
+        mid = 0.5 * (f_lo + f_hi)
+        f_lo, f_hi = (mid, f_hi) if total(mid) <= limit else (f_lo, mid)
+    if f_lo > 0:
+        return replace(layout, cut=k + 1, cut_fraction=f_lo)
+    if k > 0:
+        return replace(layout, cut=k)
+    return None
+
+
 __all__ = [
     "Cell",
+    "Estimate",
     "Layout",
     "Leg",
     "Prices",
@@ -402,6 +506,5 @@ __all__ = [
     "covered_m2",
     "fit",
     "lane_cells",
-    "layout_cost",
     "swept",
 ]
