@@ -339,20 +339,32 @@ class PatternBuilder:
         for path in dubins.all_paths(start, goal, self.radius_m):
             leg = self._sampled(path)
             if capture_m is not None:
-                d = np.hypot(leg[0] - tx, leg[1] - ty)
-                inside = np.flatnonzero(d <= capture_m)
-                cut = int(inside[0]) + 1 if inside.size else len(d)
-                leg = tuple(a[: max(cut, 2)] for a in leg)
+                leg = self._cut_at(leg, capture_m, (tx, ty))
             if self._clear(leg[0], leg[1]):
                 return leg
         return None
 
+    def _cut_at(self, leg, capture_m: float, target=None):
+        """A sampled leg up to where it first comes within ``capture_m`` of ``target``
+        (default the exit)."""
+        tx, ty = self.exit if target is None else target
+        d = np.hypot(leg[0] - tx, leg[1] - ty)
+        inside = np.flatnonzero(d <= capture_m)
+        cut = int(inside[0]) + 1 if inside.size else len(d)
+        return tuple(a[: max(cut, 2)] for a in leg)
+
     def exit_leg(self, pose):
-        """The shortest clear leg from ``pose`` to the exit over 16 arrival headings (or round
-        the zones), cut where it enters the capture radius (the mission ends there, so the
-        budget stops there too)."""
-        best = None
+        """The shortest clear leg from ``pose`` to the exit, cut where it enters the capture
+        radius (the mission ends there, so the budget stops there too): the turn towards the
+        exit and straight on (the shortest path with a free arrival heading, Dubins 1957),
+        or else the shortest clear Dubins path over 16 arrival headings, or else round the
+        zones."""
         capture = self.scenario.capture_radius_m
+        for path in dubins.to_point_paths(pose, self.exit, self.radius_m):
+            leg = self._cut_at(self._sampled(path), capture)
+            if self._clear(leg[0], leg[1]):
+                return leg
+        best = None
         for h in np.linspace(0, 2 * math.pi, 16, endpoint=False):
             leg = self._dubins(pose, (*self.exit, h), capture)
             if leg is not None and (best is None or len(leg[0]) < len(best[0])):
