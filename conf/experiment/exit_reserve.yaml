@@ -16,6 +16,7 @@ turn_rates:
   bound_rad_s: 0.3142
 
 hydra:
+  output_subdir: null  # no per-job .hydra/ copy of the config (~23 ms a job): the row records the overrides and the run key
   sweep:
     dir: multirun/${experiment_name}/${now:%Y-%m-%d_%H-%M-%S}
   sweeper:

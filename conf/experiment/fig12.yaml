@@ -15,6 +15,7 @@ scenario:
   count: 30  # scenario 0 is the paper's (Sec. 5); 1-29 draw the entry (uavcover/scenarios.py)
 
 hydra:
+  output_subdir: null  # no per-job .hydra/ copy of the config (~23 ms a job): the row records the overrides and the run key
   sweep:
     dir: multirun/${experiment_name}/${now:%Y-%m-%d_%H-%M-%S}
   sweeper:
