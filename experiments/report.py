@@ -980,7 +980,8 @@ def _wind_sweep(frame: pd.DataFrame) -> list[str]:
 
 def wind_safety_section(frame: pd.DataFrame) -> list[str]:
     """The safety check: every run in a strong steady wind must end within the capture
-    radius with energy left >= 0; a run that did not fly (status not ok) is listed."""
+    radius with energy left >= 0 and keep off the no-fly zones' margin (violation 0 m); a
+    run that did not fly (status not ok) is listed."""
     out = ["### Safety in a strong steady wind", ""]
     if frame.empty:
         return out + ["(results/wind_safety.csv missing)", ""]
@@ -1003,28 +1004,38 @@ def wind_safety_section(frame: pd.DataFrame) -> list[str]:
         f"of the airspeed) from {frame['wind_from_deg'].nunique()} directions, on "
         f"{frame['region'].nunique()} region{'s' * (frame['region'].nunique() != 1)}. "
         f"Each must end within the {capture:g} m capture "
-        "radius of the exit with energy left >= 0 (or be refused before take-off).",
+        "radius of the exit with energy left >= 0 and never enter the no-fly zones grown by "
+        "the margin (or be refused before take-off).",
         "",
         "| planner | runs | did not fly | reached the exit | min energy left [J] | "
-        "max exit distance [m] |",
-        "|---|---|---|---|---|---|",
+        "max exit distance [m] | max no-fly violation [m] |",
+        "|---|---|---|---|---|---|---|",
     ]
+    violation = (
+        pd.to_numeric(flown["no_fly_violation_m"], errors="coerce").fillna(0.0)
+        if "no_fly_violation_m" in flown
+        else pd.Series(0.0, index=flown.index)
+    )
     for planner in planners:
         rows = flown[flown["planner"] == planner]
         home = int((rows["exit_distance_m"] <= capture + 1e-6).sum())
         n_failed = int((failed["planner"] == planner).sum())
         least = f"{rows['energy_left_j'].min():.0f}" if len(rows) else "-"
         far = f"{rows['exit_distance_m'].max():.0f}" if len(rows) else "-"
+        worst = f"{violation[rows.index].max():.1f}" if len(rows) else "-"
         out.append(
             f"| {planner} | {len(rows) + n_failed} | {n_failed} | {home}/{len(rows)} | "
-            f"{least} | {far} |"
+            f"{least} | {far} | {worst} |"
         )
-    bad = flown[(flown["exit_distance_m"] > capture + 1e-6) | (flown["energy_left_j"] < 0)]
+    bad = flown[
+        (flown["exit_distance_m"] > capture + 1e-6) | (flown["energy_left_j"] < 0) | (violation > 0)
+    ]
     out.append("")
     if bad.empty:
         out.append(
-            f"Verdict: **safe**: every one of the {len(flown)} runs that flew ended within the "
-            f"{capture:g} m capture radius with energy left >= 0 (least "
+            f"Verdict: **safe**: every one of the {len(flown)} runs that flew kept off the "
+            f"zones' margin and ended within the {capture:g} m capture radius with energy left "
+            ">= 0 (least "
             f"{flown['energy_left_j'].min():.0f} J, farthest "
             f"{flown['exit_distance_m'].max():.0f} m)."
             if len(flown)
@@ -1032,15 +1043,22 @@ def wind_safety_section(frame: pd.DataFrame) -> list[str]:
         )
     else:
         out.append(
-            f"Verdict: **not safe**: {len(bad)} of {len(flown)} runs that flew ended outside the "
-            f"{capture:g} m capture radius or with energy left < 0:"
+            f"Verdict: **not safe**: {len(bad)} of {len(flown)} runs that flew entered the "
+            f"zones' margin, ended outside the {capture:g} m capture radius or with energy "
+            "left < 0:"
         )
         out.append("")
-        for _, r in bad.sort_values(["planner", "region", "wind_from_deg"]).iterrows():
+        for i, r in bad.sort_values(["planner", "region", "wind_from_deg"]).iterrows():
+            zone = ""
+            if violation[i] > 0:
+                depth = -float(r.get("no_fly_clearance_m", np.nan))
+                into = f", {depth:.1f} m into a zone" if depth > 0 else ""
+                zone = f"; {violation[i]:.1f} m inside the margin{into}"
             out.append(
                 f"- {r['planner']} on {r['region']}, wind from {r['wind_from_deg']:g} deg at "
                 f"{r['wind_speed_m_s']:g} m/s: ended by {r['end_reason']}, "
                 f"{r['exit_distance_m']:.0f} m from the exit, {r['energy_left_j']:.0f} J left"
+                f"{zone}"
             )
     if len(failed):
         errors = failed["error"].fillna("").astype(str) if "error" in failed else ""

@@ -177,3 +177,19 @@ def test_the_report_builds_from_a_fig10_11_table_of_one_scenario(tmp_path):
     (claim,) = [c for c in found if c.figure == "11"]
     assert claim.verdict == "inconclusive" and claim.paper == "holds"  # one decides nothing
     assert claim.stats.pooled.n == 1 and "median over" not in text
+
+
+def test_the_wind_safety_verdict_counts_a_run_that_enters_a_zone_as_unsafe():
+    """A run that ends at the exit with energy left but entered the no-fly margin makes the
+    safety check's verdict "not safe", and the run is named with how deep it went."""
+    frame = pd.read_csv(REPO / "results" / "wind_safety.csv")
+    frame["no_fly_violation_m"] = 0.0
+    frame["no_fly_clearance_m"] = 30.0
+    text = "\n".join(report.wind_safety_section(frame))
+    assert "Verdict: **safe**" in text
+    frame.loc[5, ["no_fly_violation_m", "no_fly_clearance_m"]] = [12.5, -2.0]
+    text = "\n".join(report.wind_safety_section(frame))
+    assert "Verdict: **not safe**: 1 of" in text
+    r = frame.loc[5]
+    assert f"{r['planner']} on {r['region']}" in text
+    assert "12.5 m inside the margin, 2.0 m into a zone" in text
