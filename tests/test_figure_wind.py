@@ -228,7 +228,7 @@ def test_safety_flags_a_run_that_ended_120_m_from_the_exit():
     bad = "\n".join(report.wind_safety_section(safety_table(far_m=120.0)))
     assert "Verdict: **not safe**: 1 of 12 runs" in bad
     assert "- rhc on square, wind from 90 deg at 7.12 m/s: ended by energy, 120 m" in bad
-    assert cells(bad, "rhc")[1:] == ["4", "0", "3/4", "500", "120"]
+    assert cells(bad, "rhc")[1:] == ["4", "0", "3/4", "500", "120", "0.0"]
 
 
 def test_missing_tables_are_said_so(tmp_path):
