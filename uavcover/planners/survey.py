@@ -119,6 +119,12 @@ benchmark runs ran dry 3 and 10 m short of the capture circle; half still lets t
 re-plan spend all but about 1 % of the budget [-]. In a wind it is the whole plan's reserve
 (the overhead so far depends on the headings flown, so it does not price the rest)."""
 
+WIND_TURN_AUTHORITY = 0.9
+"""In a wind (wind-aware), the share of the turn-rate bound a pattern's turns are laid out
+for: at the whole bound the turn asks for all of it where the wind is behind, the follower
+has none left to correct the 6-DOF's drift, and a boustrophedon turn in 7.12 m/s from 315
+deg flew 21.9 m into the no-fly margin of za_barley_farmstead (1.5 m into the zone)."""
+
 SAMPLE_M = 1.0
 """Spacing of the reference path's samples [m]."""
 
@@ -271,9 +277,11 @@ class PatternBuilder:
         self.footprint = footprint
         self.speed = scenario.vehicle.speed_m_s
         # the tightest turn over the ground: at the bound, or in a wind (wind-aware) the one
-        # the bound still flies all the way round (``wind.ground_turn_radius_m``)
+        # WIND_TURN_AUTHORITY of the bound still flies all the way round
+        # (``wind.ground_turn_radius_m``), the rest left to the follower's corrections
         wind = math.hypot(*scenario.planning_wind_ne_m_s)
-        self.radius_m = ground_turn_radius_m(self.speed, wind, scenario.omega_bound_rad_s)
+        rate = scenario.omega_bound_rad_s * (WIND_TURN_AUTHORITY if wind > 0 else 1.0)
+        self.radius_m = ground_turn_radius_m(self.speed, wind, rate)
         self.region = region
         self.airspace = airspace
         self.budget = Budget(scenario, energy_margin)
