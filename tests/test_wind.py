@@ -261,3 +261,33 @@ def test_air_turn_rate_inverts_the_trochoid_and_its_tightest_circle_is_downwind(
     w = math.hypot(*wind)
     assert 1.0 / curvature.min() == pytest.approx(ground_turn_radius_m(V, w, omega), rel=2e-3)
     assert ground_turn_radius_m(V, 0.0, omega) == V / omega
+
+
+def test_a_survey_leaves_the_follower_turn_authority_in_a_wind():
+    """A wind-aware survey lays its turns out on the ground circle that a share of the bound
+    (``WIND_TURN_AUTHORITY`` < 1) flies all the way round: the air turn rate its tightest
+    turn asks for, with the wind behind, stays below the bound by that share. In calm air
+    the turns are at the bound."""
+    from uavcover.airspace import Airspace, build_region
+    from uavcover.footprint import footprint_of
+    from uavcover.planners.survey import WIND_TURN_AUTHORITY, PatternBuilder
+    from uavcover.wind import air_turn_rate
+
+    def builder(*overrides):
+        sc = compose_scenario(
+            ["planner=boustrophedon", "turn_rates.bound_rad_s=0.3142", *overrides]
+        )
+        return sc, PatternBuilder(sc, build_region(sc), Airspace.build(sc), footprint_of(sc.sensor))
+
+    sc, calm = builder()
+    assert calm.radius_m == pytest.approx(V / sc.omega_bound_rad_s)
+    windy = ["wind=steady", "wind.speed_m_s=6", "wind.from_deg=90", "planner.wind_aware=true"]
+    sc, b = builder(*windy)
+    assert 0 < WIND_TURN_AUTHORITY < 1
+    # with the wind behind (blowing from 90 deg towards 270 deg: course 270 deg) the air turn
+    # rate that follows the circle is its largest
+    wind_ne = sc.planning_wind_ne_m_s
+    behind = math.atan2(wind_ne[1], wind_ne[0])
+    asked = air_turn_rate(1.0 / b.radius_m, V, wind_ne, behind)
+    assert asked == pytest.approx(WIND_TURN_AUTHORITY * sc.omega_bound_rad_s, rel=1e-9)
+    assert asked < sc.omega_bound_rad_s
