@@ -434,3 +434,50 @@ def test_fit_spends_the_limit_without_passing_it(share):
     others = [replace(layout, shortened_m=d)] if d is not None else []
     best_other = max(covered_m2(lay.legs(), R, field) for lay in [cut, *others])
     assert covered_m2(chosen.legs(), R, field) == pytest.approx(best_other)
+
+
+def test_routes_pair_by_pair_match_every_pair_and_the_graph_route():
+    """``route_lengths`` (one pair per row, hidden pairs routed together) gives the diagonal
+    of ``pairwise`` (every pair), and both the length of the shortest polyline ``route``
+    finds on the visibility graph: straight where the pair sees each other, round the zone
+    where it does not."""
+    from uavcover.airspace import Airspace
+
+    zones = shapely.union_all([shapely.box(300, 300, 700, 340), shapely.box(480, 500, 520, 900)])
+    airspace = Airspace(zones, 10.0, 45.3)
+    rng = np.random.default_rng(7)
+    pts = rng.uniform(0, 1000, size=(80, 2))
+    pts = pts[~shapely.intersects_xy(airspace.keep_out, pts[:, 0], pts[:, 1])]
+    a, b = pts[: len(pts) // 2], pts[len(pts) // 2 : 2 * (len(pts) // 2)]
+    paired = airspace.route_lengths(a, b)
+    every = airspace.pairwise(a, b)
+    np.testing.assert_array_equal(paired, np.diag(every))
+    hidden = 0
+    for p, q, length in zip(a, b, paired, strict=True):
+        poly = airspace.route(p, q)
+        assert poly is not None
+        assert length == pytest.approx(float(shapely.LineString(poly).length), rel=1e-9)
+        hidden += len(poly) > 2
+    assert hidden >= 5  # the zones hide enough pairs for the routed branch to count
+
+
+def test_a_tour_of_many_cells_is_two_opt_optimal():
+    """With more cells than are ordered exhaustively, the tour is nearest neighbour then
+    2-opt: no reversal of a stretch of its order costs less."""
+    from uavcover.airspace import Airspace
+    from uavcover.planners.lanes import EXHAUSTIVE_CELLS
+
+    teeth = shapely.union_all([shapely.box(150 * i, 300, 150 * i + 100, 900) for i in range(8)])
+    field = shapely.union_all([shapely.box(0, 0, 1150, 300), teeth])
+    cells = lane_cells(field, 0.0, R, 2 * R * 0.98, 50.0)
+    assert len(cells) > EXHAUSTIVE_CELLS
+    tour = Tour(cells, (10.0, 10.0, 0.5), (1140.0, 10.0), Prices(1.0, 1.3, 45.3), Airspace(None))
+    order, options = tour.best()
+    assert sorted(order) == list(range(len(cells)))
+    cost, best_options = tour.cost(order)
+    assert options == best_options
+    n = len(order)
+    for i in range(n - 1):
+        for j in range(i + 1, n):
+            cand = order[:i] + order[i : j + 1][::-1] + order[j + 1 :]
+            assert tour.cost(cand)[0] >= cost - 1e-9

@@ -220,12 +220,39 @@ class Airspace:
         out = np.array([np.nan if v is None else v for v in known])
         if len(todo):
             found = np.where(self._visible(a[todo], b[todo]), direct[todo], np.nan)
-            for i in np.flatnonzero(np.isnan(found)):
-                j = todo[i]
-                found[i] = self.pairwise(a[j : j + 1], b[j : j + 1])[0, 0]
+            hidden = np.flatnonzero(np.isnan(found))
+            if len(hidden):
+                j = todo[hidden]
+                found[hidden] = self._routed(a[j], b[j])
             out[todo] = found
             self._pairs.update(zip((keys[j] for j in todo), found.tolist(), strict=True))
         return out
+
+    def _routed(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Route lengths from a[i] to b[i] through the route nodes, (n,) [m] (inf where
+        there is none): ``pairwise``'s way round for pairs that do not see each other, by
+        the same arithmetic, one pair per row instead of every pair."""
+        if len(self._nodes) == 0:
+            return np.full(len(a), np.inf)
+        self._all_pairs()
+        da, db = self._to_nodes(a), self._to_nodes(b)  # (n, k) each
+        via_a = (da[:, :, None] + self._apsp[None, :, :]).min(axis=1)  # a -> u -> v
+        return (via_a + db).min(axis=1)
+
+    def _all_pairs(self) -> None:
+        """The node-to-node route lengths (``_apsp``), once."""
+        if self._apsp is None:
+            from scipy.sparse.csgraph import dijkstra  # on first use: a start-up cost otherwise
+
+            self._apsp = dijkstra(self.visibility_graph(self._nodes))
+
+    def _to_nodes(self, p: np.ndarray) -> np.ndarray:
+        """Straight lengths from each point of ``p`` (n, 2) to each route node it sees, inf
+        where it does not, (n, k) [m]."""
+        k = len(self._nodes)
+        pp, nn = np.repeat(p, k, axis=0), np.tile(self._nodes, (len(p), 1))
+        d = np.hypot(*(pp - nn).T)
+        return np.where(self._visible(pp, nn), d, np.inf).reshape(len(p), k)
 
     def pairwise(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Route lengths from every point of ``a`` (n, 2) to every point of ``b`` (m, 2),
@@ -240,23 +267,18 @@ class Airspace:
         seen = self._visible(aa, bb).reshape(n, m)
         if seen.all() or len(self._nodes) == 0:
             return np.where(seen, direct, np.inf)
-        if self._apsp is None:  # node -> node route lengths, once
-            from scipy.sparse.csgraph import dijkstra
-
-            self._apsp = dijkstra(self.visibility_graph(self._nodes))
-        k = len(self._nodes)
-
-        def to_nodes(p: np.ndarray) -> np.ndarray:
-            pp, nn = np.repeat(p, k, axis=0), np.tile(self._nodes, (len(p), 1))
-            d = np.hypot(*(pp - nn).T)
-            return np.where(self._visible(pp, nn), d, np.inf).reshape(len(p), k)
-
-        da, db = to_nodes(a), to_nodes(b)  # (n, k), (m, k)
-        via = np.empty((n, m))
-        for i in range(0, n, 8):  # a -> node u -> node v -> b, a few rows at a time
+        self._all_pairs()
+        # routed only where a pair is hidden: the rows and columns that hold one
+        rows, cols = np.flatnonzero(~seen.all(axis=1)), np.flatnonzero(~seen.all(axis=0))
+        da, db = self._to_nodes(a[rows]), self._to_nodes(b[cols])  # (n', k), (m', k)
+        via = np.empty((len(rows), len(cols)))
+        for i in range(0, len(rows), 8):  # a -> node u -> node v -> b, a few rows at a time
             via_a = (da[i : i + 8, :, None] + self._apsp[None, :, :]).min(axis=1)
             via[i : i + 8] = (via_a[:, None, :] + db[None, :, :]).min(axis=2)
-        return np.where(seen, direct, via)
+        out = direct.copy()
+        block = np.ix_(rows, cols)
+        out[block] = np.where(seen[block], direct[block], via)
+        return out
 
 
 def build_region(scenario: Scenario):

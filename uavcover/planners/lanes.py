@@ -316,15 +316,24 @@ class Tour:
             left.remove(nxt)
             pos = 4 * nxt + o
         cost = self.cost(order)[0]
+        pairs = [(i, j) for i in range(n - 1) for j in range(i + 1, n)]
         improved = True
-        while improved:
-            improved = False
-            for i in range(n - 1):
-                for j in range(i + 1, n):
-                    cand = order[:i] + order[i : j + 1][::-1] + order[j + 1 :]
-                    c = self.cost(cand)[0]
-                    if c < cost - 1e-9:
-                        order, cost, improved = cand, c, True
+        while improved:  # 2-opt, first improvement, each pass in (i, j) order
+            improved, start = False, 0
+            while start < len(pairs):
+                # every reversal left in this pass priced at once; the first that improves
+                # is taken and the pass goes on from the next pair, as one by one would
+                ahead = pairs[start:]
+                cands = np.array(
+                    [order[:i] + order[i : j + 1][::-1] + order[j + 1 :] for i, j in ahead],
+                    dtype=np.intp,
+                )
+                better = np.flatnonzero(self._totals(cands) < cost - 1e-9)
+                if not len(better):
+                    break
+                k = int(better[0])
+                order, improved, start = cands[k].tolist(), True, start + k + 1
+                cost = self.cost(order)[0]
         return order, self.cost(order)[1]
 
 
