@@ -120,10 +120,34 @@ class Prices:
 
 def swept(geom: BaseGeometry, angle_rad: float, reach_m: float) -> BaseGeometry:
     """``geom`` swept ``reach_m`` both ways along direction ``angle_rad``: its Minkowski sum
-    with that segment (the two end copies and every edge's parallelogram between them)."""
+    with that segment. A convex part's is the convex hull of its two end copies; any other
+    part's is the union of the end copies and every edge's parallelogram between them."""
     if geom.is_empty or reach_m <= 0:
         return geom
     dx, dy = reach_m * math.cos(angle_rad), reach_m * math.sin(angle_rad)
+    parts = shapely.get_parts(geom)
+    convex = np.abs(shapely.area(shapely.convex_hull(parts)) - shapely.area(parts)) <= (
+        CONVEX_TOLERANCE * shapely.area(parts)
+    )
+    hulls = [
+        shapely.convex_hull(
+            shapely.union(affinity.translate(p, -dx, -dy), affinity.translate(p, dx, dy))
+        )
+        for p in parts[convex]
+    ]
+    if convex.all():
+        return shapely.union_all(hulls)
+    return shapely.union_all([*hulls, _swept_edges(shapely.union_all(parts[~convex]), dx, dy)])
+
+
+CONVEX_TOLERANCE = 1e-9
+"""A part counts as convex (``swept``) when its convex hull is larger by at most this
+fraction of its area (a buffered rectangle or circle is, up to rounding)."""
+
+
+def _swept_edges(geom: BaseGeometry, dx: float, dy: float) -> BaseGeometry:
+    """``geom`` swept by the segment from -(dx, dy) to +(dx, dy): the two end copies and
+    every edge's parallelogram between them (any shape, holes too)."""
     quads = []
     for ring in shapely.get_rings(shapely.get_parts(geom)):
         v = shapely.get_coordinates(ring)
@@ -260,12 +284,13 @@ class Tour:
         self.prices = prices
         n = len(cells)
         # the four corners: option o enters at flight(o)[0].start, leaves at flight(o)[-1].end
-        starts = np.array([[c.flight(o)[0].x0, c.flight(o)[0].y0] for c in cells for o in range(4)])
-        ends = np.array([[c.flight(o)[-1].x1, c.flight(o)[-1].y1] for c in cells for o in range(4)])
+        flights = [c.flight(o) for c in cells for o in range(4)]
+        starts = np.array([[f[0].x0, f[0].y0] for f in flights])
+        ends = np.array([[f[-1].x1, f[-1].y1] for f in flights])
         dist = airspace.pairwise(np.vstack([ends, [entry[:2]]]), np.vstack([starts, [exit_xy]]))
         self.d = dist  # rows: cell-option ends, then the entry; columns: starts, then the exit
         self.n = n
-        self.inside = np.array([prices.legs(c.flight(o)) for c in cells for o in range(4)])
+        self.inside = np.array([prices.legs(f) for f in flights])
 
     def cost(self, order: list[int]) -> tuple[float, list[int]]:
         """Transit metres x the straight price plus the cells' own cost, for the best
