@@ -278,3 +278,95 @@ def test_a_mission_stopped_by_max_steps_warns_and_exits_3(tmp_path):
     assert len(lines) == 1 and lines[0].startswith("uavcover: warning: ")
     assert "mission.max_steps=2" in lines[0] and "% of the battery left" in lines[0]
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["end_reason"] == "max_steps"
+
+
+# --- keys added with + or deleted with ~, and values that were silently dropped ------------
+
+
+@pytest.mark.parametrize(
+    "arg, words",
+    [
+        ("+foo=1", ["foo: unknown key", "+foo=", "allowed at the top level", "tau"]),
+        ("+sensor.raduis_m=30", ["sensor.raduis_m: unknown key", "under sensor", "radius_m"]),
+        ("+vehicle.foo=1", ["vehicle.foo: unknown key", "under vehicle", "speed_m_s"]),
+        ("~tau", ["tau: a required key is missing", "~tau"]),
+        ("~vehicle", ["vehicle: a required key is missing"]),
+    ],
+    ids=["top", "typo", "vehicle", "delete", "delete-node"],
+)
+def test_a_key_added_or_deleted_against_the_schema_is_bad_input(tmp_path, arg, words):
+    """A ``+key`` the schema lacks (a typo would be ignored) or a ``~key`` it needs is one
+    line naming the key and what is allowed, before anything is written."""
+    one_line_exit_2(run_cli([arg, *KINEMATIC], tmp_path), *words)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_sweep_with_an_unknown_key_is_refused_before_it_flies(tmp_path):
+    proc = run_cli(["-m", "+foo=1,2", "sim=kinematic", "results_dir=res"], tmp_path)
+    one_line_exit_2(proc, "foo: unknown key")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_wind_speed_in_calm_air_is_bad_input(tmp_path):
+    line = one_line_exit_2(run_cli(["wind.speed_m_s=5", *KINEMATIC], tmp_path), "wind=calm")
+    assert "wind.speed_m_s=5" in line and "wind=steady" in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_lon_lat_degrees_typed_as_wkt_are_refused_with_the_unit():
+    wkt = "POLYGON ((13.40 52.50, 13.409 52.50, 13.409 52.504, 13.40 52.504, 13.40 52.50))"
+    with pytest.raises(ParameterError, match=r"region: its area is .* m\^2; WKT is in local"):
+        load_area(wkt)
+    assert load_area("POLYGON ((0 0, 1 0, 1 1, 0 1, 0 0))").region.area == 1.0  # the floor
+
+
+def test_zones_covering_the_whole_region_are_blamed_on_the_zones():
+    with pytest.raises(ParameterError, match="no-fly zones cover all of it"):
+        load_area(
+            "POLYGON ((0 0, 100 0, 100 100, 0 100, 0 0))",
+            "POLYGON ((-1 -1, 101 -1, 101 101, -1 101, -1 -1))",
+        )
+    with pytest.raises(ParameterError, match="positive area, got a flat one"):
+        load_area("POLYGON ((0 0, 100 0, 200 0, 0 0))")
+
+
+def test_wkt_zones_with_a_region_file_are_refused(tmp_path):
+    path = geojson(tmp_path, [SQUARE])
+    with pytest.raises(ParameterError, match="no_fly=.*go with a WKT region.*region file"):
+        load_area(str(path), "POLYGON ((0 0, 50 0, 50 50, 0 50, 0 0))")
+
+
+def _zone_file(tmp_path, value):
+    zone = [[8.004, 47.004], [8.005, 47.004], [8.005, 47.005], [8.004, 47.005], [8.004, 47.004]]
+    path = geojson(tmp_path, [SQUARE, zone])
+    doc = json.loads(path.read_text())
+    doc["features"][1]["properties"] = {"no_fly": value}
+    path.write_text(json.dumps(doc))
+    return path
+
+
+@pytest.mark.parametrize("value", [True, 1, "1", "TRUE", "yes", "Y", "on"])
+def test_a_zone_marked_yes_in_any_spelling_is_a_zone(tmp_path, value):
+    area = load_area(str(_zone_file(tmp_path, value)))
+    assert not area.no_fly.is_empty
+    assert area.no_fly.area == pytest.approx(111_000 * 0.001 * 75_800 * 0.001, rel=0.05)
+
+
+@pytest.mark.parametrize("value", [False, 0, "0", "no", "off", None])
+def test_a_zone_marked_no_is_area_to_cover(tmp_path, value):
+    assert load_area(str(_zone_file(tmp_path, value))).no_fly.is_empty
+
+
+@pytest.mark.parametrize("value", ["maybe", "nofly", 2])
+def test_a_zone_marked_in_a_way_not_read_is_bad_input(tmp_path, value):
+    """Not silently area to fly over: a zone the file meant to keep out, misspelt."""
+    with pytest.raises(ParameterError, match="feature 1: no_fly=.*not a yes/no value"):
+        load_area(str(_zone_file(tmp_path, value)))
+
+
+def test_two_entry_points_are_bad_input(tmp_path):
+    path = geojson(
+        tmp_path, [SQUARE], ([8.0, 47.0], {"role": "entry"}), ([8.01, 47.0], {"role": "entry"})
+    )
+    with pytest.raises(ParameterError, match="second Point with role entry"):
+        load_area(str(path))

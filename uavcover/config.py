@@ -7,6 +7,7 @@ validated ``Scenario``; every bad value raises ``ParameterError`` naming the fie
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
@@ -116,7 +117,8 @@ class SensorConf:
 class WindConf:
     """The ``wind`` group (``wind.py``): calm air (the paper's, the default), a steady wind,
     or a steady wind with Dryden turbulence (MIL-F-8785C) at ``sim.altitude_m``; both
-    simulators fly it. Each option reads its own keys and ignores the others'.
+    simulators fly it. Each option reads its own keys and ignores the others', except that
+    calm air refuses a wind speed other than 0 (a wind asked for would not be flown).
 
     Attributes
     ----------
@@ -425,6 +427,48 @@ class UavcoverConf:
     scenario: ScenarioConf = field(default_factory=ScenarioConf)
 
 
+@functools.cache
+def _schema_keys() -> dict:
+    """The schema's key tree (``UavcoverConf``): each node's keys, nested nodes as dicts."""
+
+    def tree(node) -> dict:  # nodes, not values: a MISSING value is not read
+        return {
+            k: tree(node._get_node(k)) if OmegaConf.is_dict(node._get_node(k)) else None
+            for k in node
+        }
+
+    return tree(OmegaConf.structured(UavcoverConf))
+
+
+def check_keys(cfg: DictConfig) -> None:
+    """``ParameterError`` for a key the schema does not have (added with ``+key=...``: a
+    typo would otherwise be ignored) or one it has that is gone (deleted with ``~key``),
+    naming the key and what is allowed; the ``hydra`` node is Hydra's own."""
+
+    def walk(node, schema: dict, prefix: str) -> None:
+        for key in node:
+            path = f"{prefix}{key}"
+            if not prefix and key == "hydra":
+                continue
+            if key not in schema:
+                where = f"under {prefix[:-1]}" if prefix else "at the top level"
+                raise ParameterError(
+                    f"{path}: unknown key (added with +{path}=...); allowed {where}: "
+                    f"{', '.join(sorted(schema))} (uavcover --cfg job lists every key)"
+                )
+            child = node._get_node(key)
+            if schema[key] is not None and OmegaConf.is_dict(child):
+                walk(child, schema[key], path + ".")
+        for key in schema:
+            if key not in node:
+                raise ParameterError(
+                    f"{prefix}{key}: a required key is missing (deleted with ~{prefix}{key}?); "
+                    f"allowed: set it ({prefix}{key}=...), not delete it"
+                )
+
+    walk(cfg, _schema_keys(), "")
+
+
 def register_configs() -> None:
     """Register the schema so ``conf/config.yaml`` can build on it (``- schema`` default)."""
     ConfigStore.instance().store(name="schema", node=UavcoverConf)
@@ -432,6 +476,8 @@ def register_configs() -> None:
 
 def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     """The validated ``Scenario`` for a composed config; ``ParameterError`` on bad input."""
+    if isinstance(cfg, DictConfig):
+        check_keys(cfg)
     c = OmegaConf.to_container(
         OmegaConf.structured(cfg) if not isinstance(cfg, DictConfig) else cfg, resolve=True
     )
@@ -535,6 +581,12 @@ def _wind(node: dict, altitude_m) -> Wind:
     """The ``wind`` group's option as a ``Wind`` (calm ignores the other keys)."""
     kind = node.get("kind")
     if kind == "calm":
+        speed = _finite(node["speed_m_s"], "wind.speed_m_s")
+        if speed != 0.0:  # a wind asked for and not flown would pass unnoticed
+            raise ParameterError(
+                f"wind.speed_m_s={speed:g}: wind=calm has no wind; allowed: wind=steady or "
+                f"wind=dryden for a {speed:g} m/s wind, or wind.speed_m_s=0 in calm air"
+            )
         return Wind()
     if kind not in ("steady", "dryden"):
         raise ParameterError(f"wind={kind!r}: must be one of calm, dryden, steady")

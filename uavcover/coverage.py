@@ -24,7 +24,7 @@ def parse_region(text: str, field: str = "region") -> shapely.Polygon | shapely.
         geom = shapely.from_wkt(text)
     except Exception:  # shapely raises GEOSException or ValueError on bad WKT
         raise ParameterError(
-            f"{field}={_short(text)}: must be a WKT POLYGON or MULTIPOLYGON in metres"
+            f"{field}={short_repr(text)}: must be a WKT POLYGON or MULTIPOLYGON in metres"
         ) from None
     return check_region(geom, field)
 
@@ -36,15 +36,34 @@ def check_region(geom: BaseGeometry, field: str = "region"):
         raise ParameterError(f"{field}: must be a Polygon or MultiPolygon, got {kind}")
     if geom.is_empty:
         raise ParameterError(f"{field}: must be a non-empty polygon, got an empty one")
+    if geom.area <= 0:  # before validity: a flat ring is also "invalid", less helpfully
+        raise ParameterError(f"{field}: must be a polygon of positive area, got a flat one")
     if not geom.is_valid:
         why = shapely.is_valid_reason(geom)
         raise ParameterError(f"{field}: invalid polygon ({why}); rings must not self-intersect")
-    if geom.area <= 0:
-        raise ParameterError(f"{field}: must be a polygon of positive area")
     return geom
 
 
-def _short(text: str, n: int = 40) -> str:
+MIN_REGION_AREA_M2 = 1.0
+"""The smallest region a mission covers [m^2]: a sanity floor far below any field (a 50 m
+camera footprint sees 7,854 m^2), which catches lon/lat degrees typed as WKT in metres (a
+field of 0.009 x 0.004 degrees is 4e-5 m^2 read as metres)."""
+
+
+def check_region_size(geom: BaseGeometry, field: str = "region") -> BaseGeometry:
+    """``geom`` if its area is at least ``MIN_REGION_AREA_M2``, else ``ParameterError``
+    naming ``field`` (with the hint that WKT is in metres)."""
+    if geom.area < MIN_REGION_AREA_M2:
+        raise ParameterError(
+            f"{field}: its area is {geom.area:.3g} m^2; WKT is in local metres (x north, y "
+            "east) and lon/lat degrees come in a region file (.geojson, .kml); allowed: a "
+            f"region of at least {MIN_REGION_AREA_M2:g} m^2"
+        )
+    return geom
+
+
+def short_repr(text: str, n: int = 40) -> str:
+    """``text`` quoted for a message, cut to ``n`` characters."""
     text = str(text)
     return repr(text if len(text) <= n else text[: n - 3] + "...")
 

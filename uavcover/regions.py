@@ -31,7 +31,7 @@ import shapely
 from shapely.geometry import shape
 from shapely.geometry.base import BaseGeometry
 
-from .coverage import check_region, parse_region
+from .coverage import check_region, check_region_size, parse_region, short_repr
 from .params import ParameterError
 
 GEOJSON_SUFFIXES = (".geojson", ".json")
@@ -151,7 +151,13 @@ def load_area(text: str, no_fly_wkt: str = "", field: str = "region") -> Area:
     Shapefile, zipped Shapefile, GeoPackage), or WKT in local metres."""
     from .region_files import FORMATS, is_ogr_path
 
-    text = resolve(text)
+    given, text = text, resolve(text)
+    if (is_geojson_path(text) or is_ogr_path(text)) and no_fly_wkt.strip():
+        raise ParameterError(
+            f"no_fly={short_repr(no_fly_wkt)}: no-fly zones in WKT go with a WKT region; "
+            f"{field}={given!r} is a region file, which carries its own (a feature marked "
+            '"no_fly": true); allowed: no_fly unset with a region file'
+        )
     if is_geojson_path(text):
         return load_geojson(Path(text), field)
     if is_ogr_path(text):
@@ -169,8 +175,20 @@ def load_area(text: str, no_fly_wkt: str = "", field: str = "region") -> Area:
     region = parse_region(text, field)
     no_fly = parse_region(no_fly_wkt, "no_fly") if no_fly_wkt else shapely.MultiPolygon()
     if not no_fly.is_empty:
-        region = check_region(_polygonal(region.difference(no_fly)), field)
-    return Area(region, no_fly)
+        region = _outside_zones(region, no_fly, field)
+    return Area(check_region_size(region, field), no_fly)
+
+
+def _outside_zones(region: BaseGeometry, no_fly: BaseGeometry, field: str) -> BaseGeometry:
+    """The part of ``region`` outside the no-fly zones, checked; ``ParameterError`` naming
+    ``field`` when the zones cover all of it."""
+    rest = _polygonal(region.difference(no_fly))
+    if rest.is_empty or rest.area <= 0:
+        raise ParameterError(
+            f"{field}: the no-fly zones cover all of it; allowed: zones that leave part of "
+            "the region to cover"
+        )
+    return check_region(rest, field)
 
 
 def load_geojson(path: Path, field: str = "region") -> Area:
@@ -227,6 +245,11 @@ def area_from_features(features, crs, path: Path, field: str = "region") -> Area
         if geom.geom_type == "Point":
             role = str(props.get("role", "")).lower()
             if role in ("entry", "exit"):
+                if role in points:
+                    raise ParameterError(
+                        f"{field}={str(path)!r}: {label} is a second Point with role {role}; "
+                        "allowed: one entry and one exit Point"
+                    )
                 heading = _number(props, "heading_deg", f"{field}={str(path)!r}: {label}")
                 points[role] = (geom, heading)
             continue
@@ -235,7 +258,8 @@ def area_from_features(features, crs, path: Path, field: str = "region") -> Area
                 f"{field}={str(path)!r}: {label} is a {geom.geom_type}; "
                 "allowed: Polygon, MultiPolygon (and entry/exit Points)"
             )
-        (zones if _truthy(props.get("no_fly")) else areas).append(geom)
+        no_fly = _yes_no(props.get("no_fly"), f"{field}={str(path)!r}: {label}: no_fly")
+        (zones if no_fly else areas).append(geom)
     if not areas:
         raise ParameterError(f"{field}={str(path)!r}: no Polygon or MultiPolygon to cover")
     crs = crs()
@@ -257,8 +281,8 @@ def area_from_features(features, crs, path: Path, field: str = "region") -> Area
     region = frame.to_local(union)
     no_fly = frame.to_local(shapely.union_all(zones)) if zones else shapely.MultiPolygon()
     if not no_fly.is_empty:
-        region = _polygonal(region.difference(no_fly))
-    region = check_region(region, f"{field}={str(path)!r}")
+        region = _outside_zones(region, no_fly, f"{field}={str(path)!r}")
+    region = check_region_size(check_region(region, f"{field}={str(path)!r}"), field)
     entry = exit_ = None
     if "entry" in points:
         p, heading = points["entry"]
@@ -420,8 +444,26 @@ def _looks_like_path(text: str) -> bool:
     return "(" not in text and bool(Path(text).suffix) and Path(text).suffix[1:].isalnum()
 
 
-def _truthy(value) -> bool:
-    return value is True or str(value).lower() in ("true", "1", "yes")
+YES = ("true", "1", "yes", "y", "on")
+"""A feature attribute's spellings of true (any case), YAML 1.1's among them."""
+NO = ("false", "0", "no", "n", "off", "")
+"""... and of false; a missing or null attribute is false too."""
+
+
+def _yes_no(value, where: str) -> bool:
+    """A yes/no feature attribute (``no_fly``): true for ``YES``, false for ``NO`` or none;
+    anything else is a ``ParameterError`` naming ``where``: a zone marked in a way this
+    does not read must not silently become area to fly over."""
+    if value is None or isinstance(value, bool):
+        return bool(value)
+    if isinstance(value, (int, float)) and value in (0, 1):
+        return bool(value)
+    text = str(value).strip().lower()
+    if text in YES or text in NO:
+        return text in YES
+    raise ParameterError(
+        f"{where}={value!r}: not a yes/no value; allowed: true or false (also yes/no, 1/0, on/off)"
+    )
 
 
 def _polygonal(geom: BaseGeometry) -> BaseGeometry:

@@ -142,7 +142,10 @@ class UavcoverSweeper(BasicSweeper):
     def validate_jobs(self, jobs: list[list[str]]) -> None:
         """Every job's config composes: one full compose per distinct set of config-group
         overrides, then each job's value overrides applied to a copy of it with Hydra's own
-        override code (the step Hydra's compose ends with)."""
+        override code (the step Hydra's compose ends with); a job that adds or deletes a
+        key is checked against the schema (``config.check_keys``)."""
+        from uavcover.config import check_keys
+
         loader = self.hydra_context.config_loader
         parser = OverridesParser.create(config_loader=loader)
         groups: dict[str, bool] = {}
@@ -169,9 +172,11 @@ class UavcoverSweeper(BasicSweeper):
                 if group not in scratch:
                     scratch[group] = copy.deepcopy(bases[group])
                 target = scratch[group]
-            else:
+                ConfigLoaderImpl._apply_overrides_to_config(values, target)
+            else:  # a key added or deleted: the schema must still hold (a typo, say)
                 target = copy.deepcopy(bases[group])
-            ConfigLoaderImpl._apply_overrides_to_config(values, target)
+                ConfigLoaderImpl._apply_overrides_to_config(values, target)
+                check_keys(target)
 
     def job_config(self, job: list[str]):
         """One job's composed config (as its worker composes it)."""
