@@ -36,11 +36,13 @@ def check_region(geom: BaseGeometry, field: str = "region"):
         raise ParameterError(f"{field}: must be a Polygon or MultiPolygon, got {kind}")
     if geom.is_empty:
         raise ParameterError(f"{field}: must be a non-empty polygon, got an empty one")
-    if geom.area <= 0:  # before validity: a flat ring is also "invalid", less helpfully
+    if geom.convex_hull.area <= 0:  # collinear: GEOS calls it a self-intersection too
         raise ParameterError(f"{field}: must be a polygon of positive area, got a flat one")
     if not geom.is_valid:
         why = shapely.is_valid_reason(geom)
         raise ParameterError(f"{field}: invalid polygon ({why}); rings must not self-intersect")
+    if geom.area <= 0:
+        raise ParameterError(f"{field}: must be a polygon of positive area")
     return geom
 
 
