@@ -420,6 +420,14 @@ def covered_m2(legs: list[Leg], radius_m: float, region: BaseGeometry) -> float:
     return float(shapely.intersection(shapely.buffer(lines, radius_m, quad_segs=4), region).area)
 
 
+CUT_STEPS = 8
+"""``_cut`` finds how much of the last leg fits on ``CUT_ROUNDS`` nested grids of this many
+steps each: to 1 / 8^4 = 1 / 4096 of the leg, as twelve bisections would, in four priced
+batches of seven fractions instead of twelve single calls (a call costs about as much as
+ten fractions in it)."""
+CUT_ROUNDS = 4
+"""How many nested grids ``_cut`` searches (``CUT_STEPS``)."""
+
 SHORTEN_TOLERANCE_M = 1.0
 """How close ``fit`` finds the shortening that spends the budget [m of each lane] (the
 sampled path is refitted to the budget after; ``BoustrophedonPlanner._fitted``)."""
@@ -514,15 +522,27 @@ def _cut(layout: Layout, limit: float, estimate: Estimate) -> Layout | None:
     leg = legs[k]
     whole = steps[k] - estimate.prices.straight * leg.length_m  # the turn and transit to it
 
-    def total(f: float) -> float:
-        part = Leg(leg.x0, leg.y0, leg.x0 + f * (leg.x1 - leg.x0), leg.y0 + f * (leg.y1 - leg.y0))
-        home = estimate.homes([part])[0]
-        return before + whole + estimate.prices.straight * part.length_m + home
+    def fits(fs: np.ndarray) -> np.ndarray:
+        """Whether the flight cut at each fraction ``fs`` of the leg fits ``limit``."""
+        parts = [
+            Leg(leg.x0, leg.y0, leg.x0 + f * (leg.x1 - leg.x0), leg.y0 + f * (leg.y1 - leg.y0))
+            for f in fs.tolist()
+        ]
+        lengths = np.array([part.length_m for part in parts])
+        homes = estimate.homes(parts)
+        return before + whole + estimate.prices.straight * lengths + homes <= limit
 
-    f_lo, f_hi = 0.0, 1.0
-    for _ in range(12):
-        mid = 0.5 * (f_lo + f_hi)
-        f_lo, f_hi = (mid, f_hi) if total(mid) <= limit else (f_lo, mid)
+    # the largest fraction k / CUT_STEPS**CUT_ROUNDS that fits, found on CUT_ROUNDS nested
+    # grids (the leg home is about monotone along the leg: a bisection's answer to that step)
+    f_lo, step = 0.0, 1.0
+    for _ in range(CUT_ROUNDS):
+        step /= CUT_STEPS
+        grid = f_lo + step * np.arange(1, CUT_STEPS)
+        ok = fits(grid)
+        fail = np.flatnonzero(~ok)
+        last = (int(fail[0]) if fail.size else len(grid)) - 1  # before the first misfit
+        if last >= 0:
+            f_lo = float(grid[last])
     if f_lo > 0:
         return replace(layout, cut=k + 1, cut_fraction=f_lo)
     if k > 0:
