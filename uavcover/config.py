@@ -440,13 +440,14 @@ def _schema_keys() -> dict:
     return tree(OmegaConf.structured(UavcoverConf))
 
 
-def check_keys(cfg: DictConfig) -> None:
+def check_keys(config: dict) -> None:
     """``ParameterError`` for a key the schema does not have (added with ``+key=...``: a
     typo would otherwise be ignored) or one it has that is gone (deleted with ``~key``),
-    naming the key and what is allowed; the ``hydra`` node is Hydra's own."""
+    naming the key and what is allowed. ``config`` is a composed config as plain
+    containers (``OmegaConf.to_container``); its ``hydra`` node is Hydra's own."""
 
-    def walk(node, schema: dict, prefix: str) -> None:
-        for key in node:
+    def walk(node: dict, schema: dict, prefix: str) -> None:
+        for key, value in node.items():
             path = f"{prefix}{key}"
             if not prefix and key == "hydra":
                 continue
@@ -456,9 +457,8 @@ def check_keys(cfg: DictConfig) -> None:
                     f"{path}: unknown key (added with +{path}=...); allowed {where}: "
                     f"{', '.join(sorted(schema))} (uavcover --cfg job lists every key)"
                 )
-            child = node._get_node(key)
-            if schema[key] is not None and OmegaConf.is_dict(child):
-                walk(child, schema[key], path + ".")
+            if schema[key] is not None and isinstance(value, dict):
+                walk(value, schema[key], path + ".")
         for key in schema:
             if key not in node:
                 raise ParameterError(
@@ -466,7 +466,7 @@ def check_keys(cfg: DictConfig) -> None:
                     f"allowed: set it ({prefix}{key}=...), not delete it"
                 )
 
-    walk(cfg, _schema_keys(), "")
+    walk(config, _schema_keys(), "")
 
 
 def register_configs() -> None:
@@ -476,11 +476,10 @@ def register_configs() -> None:
 
 def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
     """The validated ``Scenario`` for a composed config; ``ParameterError`` on bad input."""
-    if isinstance(cfg, DictConfig):
-        check_keys(cfg)
     c = OmegaConf.to_container(
         OmegaConf.structured(cfg) if not isinstance(cfg, DictConfig) else cfg, resolve=True
     )
+    check_keys(c)
     vehicle = Vehicle(**{k: _finite(v, f"vehicle.{k}") for k, v in c["vehicle"].items()})
     sensor = _sensor(c["sensor"], c["sim"]["altitude_m"])
     battery = Battery(**{k: _finite(v, f"battery.{k}") for k, v in c["battery"].items()})

@@ -176,7 +176,7 @@ class UavcoverSweeper(BasicSweeper):
             else:  # a key added or deleted: the schema must still hold (a typo, say)
                 target = copy.deepcopy(bases[group])
                 ConfigLoaderImpl._apply_overrides_to_config(values, target)
-                check_keys(target)
+                check_keys(OmegaConf.to_container(target, resolve=False))
 
     def job_config(self, job: list[str]):
         """One job's composed config (as its worker composes it)."""
