@@ -370,3 +370,16 @@ def test_two_entry_points_are_bad_input(tmp_path):
     )
     with pytest.raises(ParameterError, match="second Point with role entry"):
         load_area(str(path))
+
+
+def test_an_entry_heading_into_a_zone_close_ahead_is_blamed_on_its_heading(tmp_path):
+    """A survey that cannot leave the entry without entering the no-fly margin names the
+    entry's heading (the exit is not the cause); heading away, it flies."""
+    region = "region='POLYGON ((0 0, 600 0, 600 800, 0 800, 0 0))'"
+    zone = "no_fly='POLYGON ((-20 20, 50 20, 50 80, -20 80, -20 20))'"  # 20 m ahead, east
+    args = ["planner=boustrophedon", region, zone, *KINEMATIC]
+    line = one_line_exit_2(run_cli(args, tmp_path), "mission.entry=(0, 0) heading 53 deg")
+    assert "mission.entry.heading_deg" in line
+    assert list(tmp_path.iterdir()) == []
+    away = run_cli([*args, "mission.entry.heading_deg=0"], tmp_path)
+    assert away.returncode == 0, away.stderr

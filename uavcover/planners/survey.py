@@ -594,8 +594,21 @@ class PatternBuilder:
 
 
 def no_way_home(scenario: Scenario, pose) -> str:
-    """The message of a survey that finds no way to the exit that keeps the no-fly margin."""
+    """The message of a survey that finds no way to the exit that keeps the no-fly margin;
+    from the entry itself (no leg could be reached either), the entry's heading is named:
+    a heading into a zone close ahead leaves no turn that keeps the margin."""
     ex, ey = scenario.exit_xy
+    e = scenario.entry
+    if math.hypot(pose[0] - e.x_m, pose[1] - e.y_m) < 1e-6:
+        heading = math.degrees(e.psi_rad) % 360.0  # x north, y east: clockwise from north
+        return (
+            f"mission.entry=({e.x_m:g}, {e.y_m:g}) heading {heading:.0f} deg: no path from "
+            f"the entry keeps mission.no_fly_margin_m={scenario.no_fly_margin_m:g} m off the "
+            "no-fly zones with turns of "
+            f"{scenario.vehicle.speed_m_s / scenario.omega_bound_rad_s:.0f} m radius, to a "
+            "lane or to the exit; allowed: an entry heading away from the zones "
+            "(mission.entry.heading_deg) or farther from them (or a smaller margin)"
+        )
     return (
         f"mission.exit=({ex:g}, {ey:g}): no path from ({pose[0]:.0f}, {pose[1]:.0f}) keeps "
         f"mission.no_fly_margin_m={scenario.no_fly_margin_m:g} m off the no-fly zones with "
