@@ -1,11 +1,13 @@
 """The run cache: ``<results_dir>/runs/<key>/``, each entry verified before it is trusted.
 
 A run's key is a hash of everything that decides its outcome: the scenario (with the
-fields the formulation ignores left out), the simulator settings, the code itself and the
-versions of the numerical libraries it runs on (``numeric_stack``): the missions are chaotic,
-so a last-digit difference in one of them changes a mission from the step it first matters
-(the paper's mission at tau = 6 s covered 74.5 % on one set of versions and 67.7 % on
-another), and a cache filled on other versions is flown again rather than mixed in.
+fields the formulation ignores left out), the simulator settings, the code itself, the
+versions of the numerical libraries it runs on and the arithmetic they use on this CPU
+(``numeric_stack``: OpenBLAS's kernels and numpy's SIMD level, ``arithmetic.state``). The
+missions are chaotic, so a last-digit difference changes a mission from the step it first
+matters (with the same versions, forcing OpenBLAS's kernels moved the paper's mission at
+tau = 6 s from 74.5 % to 63.3-72.5 %), and a cache filled under other arithmetic is flown
+again rather than mixed in.
 
 An entry is built in a temporary folder beside the cache (``runs/.tmp-<key>-...``), its
 ``manifest.json`` written last (every file's name, size and sha256, and the row count of
