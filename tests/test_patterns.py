@@ -1,6 +1,7 @@
 """Survey patterns, example regions, no-fly zones, exports and their bad input."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -481,3 +482,44 @@ def test_a_tour_of_many_cells_is_two_opt_optimal():
         for j in range(i + 1, n):
             cand = order[:i] + order[i : j + 1][::-1] + order[j + 1 :]
             assert tour.cost(cand)[0] >= cost - 1e-9
+
+
+def _l_field():
+    """An L of 100 m wide arms, 2.5 km each (x north, y east), the corner at the origin."""
+    return shapely.union_all([shapely.box(0, 0, 100, 2500), shapely.box(0, 0, 2500, 100)])
+
+
+def test_a_long_lane_beside_short_pieces_is_a_cell_of_its_own():
+    """Lanes along y: the arm along y is one long lane, the arm along x is crossed by short
+    pieces; they share a strip at the corner but are two cells, so the tour can fly one part
+    of the way and the other whole."""
+    from uavcover.planners.lanes import LINK_SHARE
+
+    cells = lane_cells(_l_field(), math.pi / 2, R, 2 * R * 0.98, 50.0)
+    lengths = sorted((len(c.legs), max(g.length_m for g in c.legs)) for c in cells)
+    assert len(cells) >= 2
+    long_cells = [c for c in cells if max(g.length_m for g in c.legs) > 1000]
+    assert len(long_cells) == 1 and len(long_cells[0].legs) == 1, lengths
+    for c in cells:  # neighbours within a cell run side by side for LINK_SHARE of the longer
+        for a, b in zip(c.legs[:-1], c.legs[1:], strict=True):
+            ya, yb = sorted((a.y0, a.y1)), sorted((b.y0, b.y1))
+            shared = min(ya[1], yb[1]) - max(ya[0], yb[0])
+            assert shared >= LINK_SHARE * max(a.length_m, b.length_m) - 1e-6
+
+
+def test_an_l_field_spends_its_battery_on_both_arms():
+    """The field flown with less battery than both arms need: the plan covers one arm and part
+    of the other and ends at the exit with little of the battery left, not one arm alone."""
+    wkt = _l_field().wkt
+    cfg = compose_config(
+        [
+            f"region='{wkt}'",
+            "planner=boustrophedon",
+            "sim=kinematic",
+            "turn_rates.bound_rad_s=0.3142",
+        ]
+    )
+    s = run_mission_from_config(cfg, progress=False).summary()
+    assert s["end_reason"] == "exit"
+    assert s["energy_left_j"] < 0.1 * s["energy_budget_j"]
+    assert s["coverage_pct"] > 60.0  # one arm alone is 51 %

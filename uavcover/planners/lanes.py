@@ -5,16 +5,19 @@ For one lane direction the allowed area (``survey.allowed_area``) is cut by line
 spaced by ``SurveySettings.spacing_m`` and spread evenly so the outer ones sit r inside its
 extent. Each line's pieces inside the area are lane pieces; a piece shorter than
 ``min_lane_m`` is left to its neighbours' footprints. Pieces on neighbouring lanes that
-share a strip of the area between them are linked, and a run of lanes whose pieces link one
-to one is a *cell* (the boustrophedon decomposition of Choset (2000) at the resolution of
-the lanes): it is flown back and forth in one go. A cell can be flown from any of its four
+share a strip of the area between them, side by side for at least ``LINK_SHARE`` of the
+longer, are linked, and a run of lanes whose pieces link one to one is a *cell* (the
+boustrophedon decomposition of Choset (2000) at the resolution of the lanes): it is flown
+back and forth in one go. A cell can be flown from any of its four
 corners; the order of the cells and the corner of each are chosen to make the transits from
 the entry, between the cells and to the exit shortest (every order for a few cells,
 nearest neighbour and 2-opt for many, the corners by dynamic programming for each order).
 
-When the whole layout does not fit the budget, two ways to spend it are compared by the area
+When the whole layout does not fit the budget, the ways to spend it are compared by the area
 their lanes cover: every lane shortened by the same length (the shortest lanes drop out
-first, and the tour still ends at the exit), or the tour cut where the budget runs out.
+first, and the tour still ends at the exit), the tour cut where the budget runs out, and,
+where both leave more than a tenth of it unspent, one cell flown only in part with the rest
+of the tour whole (``SPARE_SHARE``).
 
 Costs are the budget's (:class:`survey.Budget`): straight flight and turns at the bound
 priced by the power model; a Dubins path's cost is exact, a transit around no-fly zones is
@@ -161,6 +164,15 @@ def _swept_edges(geom: BaseGeometry, dx: float, dy: float) -> BaseGeometry:
     return shapely.union_all([*ends, *edges])
 
 
+LINK_SHARE = 0.5
+"""Lane pieces on neighbouring lines are one cell only where they run side by side for at
+least this share of the longer one. A long lane beside a short piece (where a field's arm
+meets another, or a lane passes the end of a zone) would otherwise be flown back and forth
+as one cell: the turn at the short piece's end leaves the long lane's rest to be reached by
+a detour, and the tour cannot fly the two apart (on an L of 100 m wide arms it flew one arm
+and went home with 43 % of the battery; as two cells, 66.0 % covered, 3.3 % left)."""
+
+
 def lane_cells(
     area: BaseGeometry,
     angle_rad: float,
@@ -210,8 +222,9 @@ def lane_cells(
         for j, (a0, a1) in enumerate(pieces[i]):
             seg_a = shapely.LineString([(a0, ys[i]), (a1, ys[i])])
             for k, (b0, b1) in enumerate(pieces[i + 1]):
-                if min(a1, b1) - max(a0, b0) <= 0:
-                    continue
+                shared = min(a1, b1) - max(a0, b0)
+                if shared <= 0 or shared < LINK_SHARE * max(a1 - a0, b1 - b0):
+                    continue  # apart, or one far longer: a cell of its own
                 seg_b = shapely.LineString([(b0, ys[i + 1]), (b1, ys[i + 1])])
                 if any(p.intersects(seg_a) and p.intersects(seg_b) for p in parts):
                     links.setdefault((i, j), []).append(k)
@@ -438,8 +451,9 @@ SPEND_TOLERANCE = 1e-3
 
 def fit(layout: Layout, limit: float, estimate: Estimate, region, radius_m: float) -> Layout:
     """What of a layout to fly within ``limit``: all of it, every lane shortened by the same
-    length, or the tour cut short; the one whose lanes cover the most. ``estimate(layout)``
-    is the estimate of the whole flight."""
+    length, or the tour cut short, and where those leave much of the budget unspent one cell
+    flown only in part (``_truncated``); the one whose lanes cover the most.
+    ``estimate(layout)`` is the estimate of the whole flight."""
     if estimate(layout) <= limit:
         return layout
     choices = []
@@ -449,9 +463,58 @@ def fit(layout: Layout, limit: float, estimate: Estimate, region, radius_m: floa
     cut = _cut(layout, limit, estimate)
     if cut is not None:
         choices.append(cut)
+
+    def covered(lay: Layout) -> float:
+        return covered_m2(lay.legs(), radius_m, region)
+
+    best = max(choices, key=covered) if choices else None
+    if best is None or estimate(best) < SPARE_SHARE * limit:
+        choices += _truncated(layout, limit, estimate)
     if not choices:
         return replace(layout, cut=0)
-    return max(choices, key=lambda lay: covered_m2(lay.legs(), radius_m, region))
+    return max(choices, key=covered)
+
+
+SPARE_SHARE = 0.9
+"""When the better of shortening every lane and cutting the tour spends less than this share
+of the limit, ``fit`` also tries flying one cell only in part (``_truncated``)."""
+
+
+def _truncated(layout: Layout, limit: float, estimate: Estimate) -> list[Layout]:
+    """For each cell of the tour and each corner it can be entered at, the layout that flies
+    only as many of that cell's lanes from there as fit ``limit``, the rest of the tour whole.
+
+    Shortening every lane saves a lane's length per lane, but a cell of short lanes costs
+    mostly turns: on an L of 100 m wide arms, lanes along one arm cross the other in 80 m
+    pieces, each with a 150 m turn, and the shortening that fits drops them all, leaving
+    two fifths of the budget unspent. Cutting the tour saves only what lies after the cut,
+    and the tour ends at the exit. Here the cell with the costly lanes is flown part of
+    the way, and the rest of the tour still is."""
+    out = []
+    for i, cell in enumerate(layout.cells):
+        n = len(cell.legs)
+        if n < 2:
+            continue
+        for corner in range(4):  # the part flown from each corner the cell can be entered at
+
+            def flying(k: int, i=i, cell=cell, corner=corner, n=n) -> Layout:
+                # the first k lanes flown from the corner: its first k, or its last k reversed
+                lanes = cell.legs[:k] if not corner & 1 else cell.legs[n - k :]
+                return replace(
+                    layout,
+                    cells=[*layout.cells[:i], Cell(lanes), *layout.cells[i + 1 :]],
+                    options=[*layout.options[:i], corner, *layout.options[i + 1 :]],
+                )
+
+            if corner == 0 and estimate(flying(0)) > limit:
+                break  # without this cell the rest does not fit either
+            lo, hi = 0, n  # flying(lo) fits; the whole cell does not (fit checked)
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                lo, hi = (mid, hi) if estimate(flying(mid)) <= limit else (lo, mid)
+            if lo > 0:
+                out.append(flying(lo))
+    return out
 
 
 def _shortening(layout: Layout, limit: float, estimate: Estimate) -> float | None:
