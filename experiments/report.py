@@ -681,10 +681,17 @@ def fields_section(frame: pd.DataFrame) -> list[str]:
         + ", ".join(f"{d:,} m" for d in reach)
         + ").",
         "",
+        "The bound counts every metre of D as seeing a new strip 2 r wide "
+        f"({each('camera_radius_m', '{:g}')} m either side). The column *seen per metre* is "
+        f"the covered area over the distance flown, against that strip's {_strip(frame)} "
+        "m^2/m: turns, overlap and transits see less. A run also flies less than D: turns "
+        "draw more power than level flight, and what the battery keeps at the exit is not "
+        "flown.",
+        "",
         "| field | planner | coverage % | upper bound % | gap [points] | exit distance [m] "
-        "| ended at exit | battery left [% of budget] | no-fly violation [m] "
-        "| closest approach to no-fly [m] |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| ended at exit | battery left [% of budget] | seen per metre [m^2/m] "
+        "| no-fly violation [m] | closest approach to no-fly [m] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     order = {p: k for k, p in enumerate(planners)}
     for i in sorted(
@@ -695,7 +702,7 @@ def fields_section(frame: pd.DataFrame) -> list[str]:
         out.append(
             f"| {r.region} | {r.planner} | {r.coverage_pct:.1f} | {r.bound_pct:.1f} | "
             f"{r.gap_pts:.1f} | {r.exit_distance_m:.0f} | {'yes' if at_exit[i] else 'no'} | "
-            f"{left_pct[i]:.1f} | {r.no_fly_violation_m:.1f} | {near} |"
+            f"{left_pct[i]:.1f} | {_per_metre(r)} | {r.no_fly_violation_m:.1f} | {near} |"
         )
     out += [
         "",
@@ -727,6 +734,19 @@ def fields_section(frame: pd.DataFrame) -> list[str]:
         "",
     ]
     return out
+
+
+def _strip(frame: pd.DataFrame) -> str:
+    """The strip a metre of flight sees under the bound, 2 r [m^2/m], for each radius."""
+    return ", ".join(f"{2 * r:g}" for r in sorted(frame["camera_radius_m"].dropna().unique()))
+
+
+def _per_metre(row) -> str:
+    """A run's covered area over its distance flown [m^2/m], '-' without the columns."""
+    flown = row.get("distance_flown_m")
+    if pd.isna(flown) or not flown or pd.isna(row.get("covered_area_m2")):
+        return "-"
+    return f"{row['covered_area_m2'] / flown:.1f}"
 
 
 WIND_CONDITION = ["region", "wind_speed_m_s", "wind_from_deg", "wind_intensity", "wind_seed"]

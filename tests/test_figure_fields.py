@@ -166,7 +166,8 @@ def test_the_report_section_computes_gaps_and_counts_from_the_table(tmp_path):
         f"{bound(BIG):.1f}",
         f"{bound(BIG) - 50:.1f}",
     ]
-    assert big_rhc[5:] == ["40", "yes", "10.0", "0.0", "12.5"]
+    # the fake table has no covered area or distance flown: no area seen per metre
+    assert big_rhc[5:] == ["40", "yes", "10.0", "-", "0.0", "12.5"]
 
 
 def test_the_report_section_without_a_clearance_column_or_a_table(tmp_path):

@@ -193,3 +193,23 @@ def test_the_wind_safety_verdict_counts_a_run_that_enters_a_zone_as_unsafe():
     r = frame.loc[5]
     assert f"{r['planner']} on {r['region']}" in text
     assert "12.5 m inside the margin, 2.0 m into a zone" in text
+
+
+def test_the_field_table_gives_the_area_each_metre_flown_saw():
+    """``seen per metre`` is the covered area over the distance flown, beside the strip 2 r
+    the bound counts for every metre; a run with no distance flown shows '-'."""
+    committed = pd.read_csv(REPO / "results" / "fields.csv")
+    frame = committed.head(2).copy()
+    frame["covered_area_m2"] = [450_000.0, 0.0]
+    frame["distance_flown_m"] = [5_000.0, 0.0]
+    text = "\n".join(report.fields_section(frame))
+    assert "seen per metre [m^2/m]" in text and "strip's 100 m^2/m" in text
+    column = 9  # the cells of a row: '', field, planner, coverage, ..., seen per metre
+
+    def seen(i: int) -> str:
+        start = f"| {frame.region.iloc[i]} | {frame.planner.iloc[i]} |"
+        (row,) = [line for line in text.splitlines() if line.startswith(start)]
+        return row.split("|")[column].strip()
+
+    assert seen(0) == "90.0"  # 450,000 m^2 over 5,000 m
+    assert seen(1) == "-"
