@@ -168,14 +168,15 @@ class UavcoverSweeper(BasicSweeper):
                 continue
             # every job of a group sets the same keys, so plain assignments can share one
             # copy of the group's config; an add (+) or delete (~) gets a fresh copy
-            if all(not (o.is_add() or o.is_force_add() or o.is_delete()) for o in values):
+            plain = all(not (o.is_add() or o.is_force_add() or o.is_delete()) for o in values)
+            if plain:
                 if group not in scratch:
                     scratch[group] = copy.deepcopy(bases[group])
                 target = scratch[group]
-                ConfigLoaderImpl._apply_overrides_to_config(values, target)
-            else:  # a key added or deleted: the schema must still hold (a typo, say)
+            else:
                 target = copy.deepcopy(bases[group])
-                ConfigLoaderImpl._apply_overrides_to_config(values, target)
+            ConfigLoaderImpl._apply_overrides_to_config(values, target)
+            if not plain:  # a key added or deleted: the schema must still hold (a typo, say)
                 check_keys(OmegaConf.to_container(target, resolve=False))
 
     def job_config(self, job: list[str]):
