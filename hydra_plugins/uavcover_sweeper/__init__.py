@@ -18,6 +18,10 @@
 - **jobs composed cheaply in the workers.** Each job's config comes from
   ``loader.SweepConfigLoader``: a full compose once per distinct set of config-group
   choices and worker, checked against Hydra's own, then the job's values applied to a copy.
+- **jobs run leanly on the joblib launcher.** ``joblib_jobs`` runs each job as Hydra's
+  ``run_job`` does, setting the Hydra config once instead of three times and returning no
+  config copies (the rows come from the sweep's state): ~45 ms less per job, in the worker
+  and in the launching process (a 2-job sweep of 54 6-DOF runs: 18.2 s -> 15.3 s).
 - **progress and the table.** A bar with ETA on stderr while the jobs fly, then the
   sweep's table (``uavcover.sweep.finish``) and a summary over the axes swept.
 """
@@ -222,6 +226,18 @@ class UavcoverSweeper(BasicSweeper):
         if str(asked) == "auto":  # the config as given (``options`` holds what we set)
             options["batch_size"] = batch_jobs(jobs, effective_n_jobs(options.get("n_jobs")))
 
+    def launch(self, jobs: list[list[str]], initial_job_idx: int) -> None:
+        """Launch ``jobs`` on the launcher; on Hydra's joblib launcher (not a subclass of
+        it, which may run its jobs its own way) each job run leanly (:mod:`.joblib_jobs`:
+        the Hydra config set once, no config copies in the job's return)."""
+        kind = type(self.launcher)  # by name: Hydra's plugin scan may load a module twice
+        if (kind.__module__, kind.__qualname__) == JOBLIB_LAUNCHER:
+            from .joblib_jobs import launch
+
+            launch(self.launcher, jobs, initial_job_idx)
+        else:
+            self.launcher.launch(jobs, initial_job_idx=initial_job_idx)
+
     def launch_all(self, jobs, extra, state, swept, experiment) -> dict[int, int]:
         """Launch every job; relaunch what a dead worker took with it. Returns the map from
         Hydra job number to the job's place in the sweep."""
@@ -239,7 +255,7 @@ class UavcoverSweeper(BasicSweeper):
             error: BaseException | None = None
             self.size_batches(len(group))
             try:
-                self.launcher.launch([jobs[i] + extra for i in group], initial_job_idx=next_num)
+                self.launch([jobs[i] + extra for i in group], next_num)
             except Exception as ex:  # noqa: BLE001 (a dead worker, whatever the launcher)
                 error = ex
             next_num += len(group)
@@ -273,6 +289,9 @@ class UavcoverSweeper(BasicSweeper):
             pending = [i for i in pending if i not in done]
         return order
 
+
+JOBLIB_LAUNCHER = ("hydra_plugins.hydra_joblib_launcher.joblib_launcher", "JoblibLauncher")
+"""Hydra's joblib launcher (module, class), which ``UavcoverSweeper.launch`` runs leanly."""
 
 BATCHES_PER_WORKER = 6
 """``batch_jobs`` cuts a launch into at least this many batches per worker, so that the
