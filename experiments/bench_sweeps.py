@@ -1,6 +1,7 @@
 """Sweep speed (issues 4 and 11): `make reproduce` from an empty cache and fully cached, the
 speed-up of a sweep on 2 jobs over 1 (beside what 2 bare processes reach on the same
-missions), and the 6-DOF missions per second per core. One JSON line per figure; run by
+missions, and split into the sweep's start-up and the span its jobs share), and the 6-DOF
+missions per second per core. One JSON line per figure; run by
 `make bench`.
 
 Everything runs in a temporary folder, so the committed results are not touched.
@@ -37,6 +38,18 @@ def timed(cmd: list[str]) -> float:
     t0 = time.perf_counter()
     subprocess.run(cmd, cwd=REPO, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return time.perf_counter() - t0
+
+
+def flying(sweep_dir: Path, launched: float) -> tuple[float, float]:
+    """A finished sweep's start-up, from ``launched`` (``time.time()``) to its first job's
+    start, and its flying span, from that start to its last row [s]: the span is what the
+    workers share; the start-up (Hydra, the imports, the workers, numba's cache) and the
+    table at the end are paid once whatever the number of jobs."""
+    from uavcover.sweep import SweepState
+
+    state = SweepState(sweep_dir)
+    first = min(float(s["t"]) for s in state.started())
+    return first - launched, state.rows_path.stat().st_mtime - first
 
 
 def _missions(tau: float) -> float:
@@ -122,15 +135,19 @@ def reproduce_walls(tmp: Path, cpus: int | None) -> None:
 def speedups(tmp: Path, cpus: int | None) -> None:
     """6-DOF missions per second per core, 2 bare processes over 1, and sweeps on 2 jobs
     over 1 job (fig12 and fig14_15 at ``SCENARIOS`` scenarios per job, each timed twice in
-    the order ``SPEEDUP_ORDER``)."""
+    the order ``SPEEDUP_ORDER``); for each, the sweeps' mean start-up and the speed-up of
+    their flying spans alone (``flying``)."""
     _missions(6.0)  # warm: the first missions in a process load numba's cache
     per_core = 3.0 / min(_missions(6.0) for _ in range(2))
     emit("sixdof_missions_per_s_per_core", per_core, "1/s", tau_s=6.0, cpus=cpus)
     emit("bare_processes_speedup_2_over_1", parallel_ceiling(), "x", cpus=cpus)
     for experiment, runs in (("fig12", 27 * SCENARIOS), ("fig14_15", 18 * SCENARIOS)):
         walls: dict[int, list[float]] = {1: [], 2: []}
+        spans: dict[int, list[float]] = {1: [], 2: []}
+        startups: list[float] = []
         for k, jobs in enumerate(SPEEDUP_ORDER):  # 1, 2, 2, 1: a drift in the machine's
             out = tmp / f"{experiment}_jobs{jobs}_{k}"  # speed weighs on both alike
+            launched = time.time()
             walls[jobs].append(
                 timed(
                     [
@@ -144,6 +161,9 @@ def speedups(tmp: Path, cpus: int | None) -> None:
                     ]
                 )
             )
+            startup, span = flying(out / "multirun", launched)
+            startups.append(startup)
+            spans[jobs].append(span)
         pairs = [one / two for one, two in zip(walls[1], walls[2], strict=True)]  # adjacent
         emit(f"sweep_{experiment}_wall_1_job", sum(walls[1]) / len(walls[1]), "s", runs=runs)
         emit(f"sweep_{experiment}_wall_2_jobs", sum(walls[2]) / len(walls[2]), "s", runs=runs)
@@ -153,6 +173,14 @@ def speedups(tmp: Path, cpus: int | None) -> None:
             "x",
             target=">= 1.8",
             pairs=[round(p, 3) for p in pairs],
+            cpus=cpus,
+        )
+        emit(f"sweep_{experiment}_startup", sum(startups) / len(startups), "s", runs=runs)
+        emit(
+            f"sweep_{experiment}_flying_speedup_2_over_1_jobs",
+            sum(spans[1]) / sum(spans[2]),
+            "x",
+            note="first job's start to last row: the part of the sweep the jobs share",
             cpus=cpus,
         )
 
