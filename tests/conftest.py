@@ -68,6 +68,59 @@ def run_cli(args: list[str], cwd: Path, **extra_env: str) -> subprocess.Complete
     )
 
 
+def run_in_process(args: list[str], cwd: Path, **extra_env: str) -> subprocess.CompletedProcess:
+    """``run_cli`` without a new interpreter: the command's ``main`` called in this process,
+    its exit status, stdout and stderr returned the same way. For refusals and short
+    flights, where starting a process (0.7-1.4 s: the interpreter, the imports, numba's
+    cache) is most of the test; what only a process shows (a sweep and its workers, the
+    command's own start) keeps ``run_cli``, and tests/test_cli.py runs refusals both ways.
+    The working folder, the environment, ``sys.argv``, the root logger and Hydra's global
+    state are put back after; an exception that escapes ``main`` becomes status 1 with its
+    traceback on stderr, as Python would print it."""
+    import contextlib
+    import io
+    import logging
+    import traceback
+
+    from hydra.core.global_hydra import GlobalHydra
+
+    from uavcover.cli import main
+    from uavcover.sweep import LAST_SWEEP
+
+    out, err = io.StringIO(), io.StringIO()
+    env, argv, folder = dict(os.environ), list(sys.argv), os.getcwd()
+    root = logging.getLogger()
+    handlers, level = list(root.handlers), root.level
+    os.environ.pop("HYDRA_FULL_ERROR", None)
+    os.environ.update(extra_env)
+    sys.argv = ["uavcover"]
+    LAST_SWEEP.clear()
+    status = 0
+    try:
+        os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                main(list(args))
+            except SystemExit as ex:
+                status = ex.code if isinstance(ex.code, int) else int(ex.code is not None)
+            except Exception:  # noqa: BLE001 (what the interpreter would print and exit 1 on)
+                err.write(traceback.format_exc())
+                status = 1
+    finally:
+        os.chdir(folder)
+        sys.argv = argv
+        os.environ.clear()
+        os.environ.update(env)
+        for handler in root.handlers:
+            if handler not in handlers:
+                handler.close()
+        root.handlers[:] = handlers
+        root.setLevel(level)
+        GlobalHydra.instance().clear()
+        LAST_SWEEP.clear()
+    return subprocess.CompletedProcess(["uavcover", *args], status, out.getvalue(), err.getvalue())
+
+
 WARM_UP = (
     ["sim=sixdof", "mission.max_steps=2"],
     ["sim=sixdof", "mission.max_steps=2", "wind=dryden", "wind.speed_m_s=3"],

@@ -12,7 +12,7 @@ import time
 
 import pytest
 import shapely
-from conftest import compose_scenario, run_cli
+from conftest import compose_scenario, run_cli, run_in_process
 from pyproj import Geod
 
 import uavcover.cli as cli
@@ -45,7 +45,7 @@ def one_line_exit_2(proc, *words):
     ids=["battery", "T_f", "tau"],
 )
 def test_budget_shorter_than_a_step_is_bad_input(tmp_path, args, words):
-    one_line_exit_2(run_cli([*args, *KINEMATIC], tmp_path), *words)
+    one_line_exit_2(run_in_process([*args, *KINEMATIC], tmp_path), *words)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -166,7 +166,7 @@ def test_non_numeric_heading_names_file_feature_and_property(tmp_path):
     path = geojson(src, [SQUARE], ([8.0, 47.0], {"role": "entry", "heading_deg": "north"}))
     work = tmp_path / "work"
     work.mkdir()
-    line = one_line_exit_2(run_cli([f"region={path}", *KINEMATIC], work), "field.geojson")
+    line = one_line_exit_2(run_in_process([f"region={path}", *KINEMATIC], work), "field.geojson")
     assert "feature 1" in line and "'heading_deg'" in line and "'north'" in line
     assert list(work.iterdir()) == []
 
@@ -272,7 +272,7 @@ def test_max_steps_is_derived_from_the_budget():
 
 
 def test_a_mission_stopped_by_max_steps_warns_and_exits_3(tmp_path):
-    proc = run_cli([*KINEMATIC, "mission.max_steps=2", "plot=false"], tmp_path)
+    proc = run_in_process([*KINEMATIC, "mission.max_steps=2", "plot=false"], tmp_path)
     assert proc.returncode == 3, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("uavcover: warning: ")
@@ -297,7 +297,7 @@ def test_a_mission_stopped_by_max_steps_warns_and_exits_3(tmp_path):
 def test_a_key_added_or_deleted_against_the_schema_is_bad_input(tmp_path, arg, words):
     """A ``+key`` the schema lacks (a typo would be ignored) or a ``~key`` it needs is one
     line naming the key and what is allowed, before anything is written."""
-    one_line_exit_2(run_cli([arg, *KINEMATIC], tmp_path), *words)
+    one_line_exit_2(run_in_process([arg, *KINEMATIC], tmp_path), *words)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -308,7 +308,7 @@ def test_a_sweep_with_an_unknown_key_is_refused_before_it_flies(tmp_path):
 
 
 def test_a_wind_speed_in_calm_air_is_bad_input(tmp_path):
-    line = one_line_exit_2(run_cli(["wind.speed_m_s=5", *KINEMATIC], tmp_path), "wind=calm")
+    line = one_line_exit_2(run_in_process(["wind.speed_m_s=5", *KINEMATIC], tmp_path), "wind=calm")
     assert "wind.speed_m_s=5" in line and "wind=steady" in line
     assert list(tmp_path.iterdir()) == []
 
@@ -378,8 +378,8 @@ def test_an_entry_heading_into_a_zone_close_ahead_is_blamed_on_its_heading(tmp_p
     region = "region='POLYGON ((0 0, 600 0, 600 800, 0 800, 0 0))'"
     zone = "no_fly='POLYGON ((-20 20, 50 20, 50 80, -20 80, -20 20))'"  # 20 m ahead, east
     args = ["planner=boustrophedon", region, zone, *KINEMATIC]
-    line = one_line_exit_2(run_cli(args, tmp_path), "mission.entry=(0, 0) heading 53 deg")
+    line = one_line_exit_2(run_in_process(args, tmp_path), "mission.entry=(0, 0) heading 53 deg")
     assert "mission.entry.heading_deg" in line
     assert list(tmp_path.iterdir()) == []
-    away = run_cli([*args, "mission.entry.heading_deg=0"], tmp_path)
+    away = run_in_process([*args, "mission.entry.heading_deg=0"], tmp_path)
     assert away.returncode == 0, away.stderr

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import shapely
-from conftest import GROUPS, compose_config, compose_scenario, run_cli
+from conftest import GROUPS, compose_config, compose_scenario, run_cli, run_in_process
 
 from uavcover.cli import run_mission_from_config
 from uavcover.coverage import sweep
@@ -155,9 +155,24 @@ BAD = [
 
 @pytest.mark.parametrize("args, field", BAD, ids=[" ".join(a) for a, _ in BAD])
 def test_bad_input_gets_one_line_exit_2_and_no_files(tmp_path, args, field):
-    proc = run_cli([*args, "hydra.run.dir=run"], tmp_path)
+    proc = run_in_process([*args, "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
     assert field in lines[0] and "Traceback" not in proc.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("args", [["tau=0"], ["region=nonsense"], ["+foo=1"]])
+def test_a_refusal_in_this_process_is_the_commands_own(tmp_path, args):
+    """run_in_process, which the bad-input tests use, gives what the command gives."""
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    there = run_cli([*args, "hydra.run.dir=run"], tmp_path / "a")
+    here = run_in_process([*args, "hydra.run.dir=run"], tmp_path / "b")
+    assert (here.returncode, here.stdout, here.stderr) == (
+        there.returncode,
+        there.stdout,
+        there.stderr,
+    )
+    assert here.returncode == 2 and list((tmp_path / "b").iterdir()) == []

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from conftest import compose_scenario, run_cli
+from conftest import compose_scenario, run_in_process
 
 from uavcover.coverage import CoverageMap, parse_region, sweep
 from uavcover.footprint import Disk, Rectangle, footprint_of
@@ -129,7 +129,7 @@ def test_bad_camera_keys_are_parameter_errors_naming_the_key(key, value):
     ],
 )
 def test_a_bad_camera_key_exits_2_with_one_line(tmp_path, override, words):
-    proc = run_cli(["sensor=camera", override, "hydra.run.dir=run"], tmp_path)
+    proc = run_in_process(["sensor=camera", override, "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
@@ -139,7 +139,7 @@ def test_a_bad_camera_key_exits_2_with_one_line(tmp_path, override, words):
 
 def test_a_camera_boustrophedon_mission_runs_and_reports_its_photos(tmp_path):
     args = ["planner=boustrophedon", "sensor=camera", "sim=kinematic", "plot=false"]
-    proc = run_cli([*args, "hydra.run.dir=run"], tmp_path)
+    proc = run_in_process([*args, "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["gsd_cm_px"] == pytest.approx(CAMERA.gsd_cm_px)
@@ -153,7 +153,7 @@ def test_a_camera_boustrophedon_mission_runs_and_reports_its_photos(tmp_path):
 
 
 def test_a_disc_mission_reports_no_photo_figures(tmp_path):
-    proc = run_cli(
+    proc = run_in_process(
         ["sim=kinematic", "planner=boustrophedon", "plot=false", "hydra.run.dir=r"], tmp_path
     )
     assert proc.returncode == 0, proc.stderr

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import shapely
 import shapely.ops
-from conftest import compose_config, run_cli
+from conftest import compose_config, run_in_process
 
 from uavcover.cli import run_mission_from_config
 from uavcover.export import read_plan_waypoints
@@ -114,7 +114,7 @@ def test_geojson_round_trip_to_local_metres_and_back():
 
 
 def test_mission_files_load_back_and_the_plan_reproduces_the_path(tmp_path):
-    proc = run_cli(
+    proc = run_in_process(
         [
             "region=field_no_fly",
             "planner=boustrophedon",
@@ -240,7 +240,7 @@ def test_bad_region_files_get_one_line_exit_2_and_no_files(tmp_path, name):
     path = src / name if doc is None else write(src, name, doc)
     work = tmp_path / "work"
     work.mkdir()
-    proc = run_cli([f"region={path}", "sim=kinematic", "hydra.run.dir=run"], work)
+    proc = run_in_process([f"region={path}", "sim=kinematic", "hydra.run.dir=run"], work)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0] and "Traceback" not in proc.stderr

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 import shapely
-from conftest import compose_config, run_cli
+from conftest import compose_config, run_in_process
 from export_runs import (
     FIELD,
     PLANNERS,
@@ -156,7 +156,7 @@ def test_bad_export_settings_name_the_key(override, key):
 
 
 def test_a_bad_export_end_exits_2_with_one_line(tmp_path):
-    proc = run_cli(["export.end=glide", "sim=kinematic"], tmp_path)
+    proc = run_in_process(["export.end=glide", "sim=kinematic"], tmp_path)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "export.end=glide" in lines[0] and "land, rtl" in lines[0]
@@ -164,7 +164,7 @@ def test_a_bad_export_end_exits_2_with_one_line(tmp_path):
 
 def test_an_energy_end_warns_in_one_line_and_exits_0(tmp_path):
     args = ["sim=kinematic", "plot=false", "hydra.run.dir=run", *SHORT_BATTERY]  # rhc: energy
-    proc = run_cli(args, tmp_path)
+    proc = run_in_process(args, tmp_path)
     assert proc.returncode == 0, proc.stderr
     warnings = [ln for ln in proc.stderr.splitlines() if "warning" in ln]
     assert len(warnings) == 1 and "energy" in warnings[0] and "from the exit" in warnings[0]

@@ -11,7 +11,7 @@ import numpy as np
 import pyogrio.raw
 import pytest
 import shapely
-from conftest import REPO, compose_scenario, run_cli
+from conftest import REPO, compose_scenario, run_in_process
 from pyproj import Geod, Transformer
 from shapely.geometry import shape
 
@@ -90,7 +90,7 @@ def test_a_field_in_each_format_flies_with_the_geojson_area_and_entry(tmp_path, 
     path = WRITERS[fmt](src)
     work = tmp_path / "work"
     work.mkdir()
-    proc = run_cli([f"region={path}", *FLY], work)
+    proc = run_in_process([f"region={path}", *FLY], work)
     assert proc.returncode == 3, proc.stderr  # stopped by max_steps, files written
     got = json.loads((work / "run" / "summary.json").read_text())
     want = compose_scenario([f"region={FIELD}", *FLY[:2]])
@@ -217,7 +217,7 @@ def test_bad_region_files_get_one_line_exit_2_and_no_files(tmp_path, name):
     path = make(src)
     work = tmp_path / "work"
     work.mkdir()
-    proc = run_cli([f"region={path}", "sim=kinematic", "hydra.run.dir=run"], work)
+    proc = run_in_process([f"region={path}", "sim=kinematic", "hydra.run.dir=run"], work)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr

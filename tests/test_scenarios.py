@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from conftest import compose_scenario, run_cli
+from conftest import compose_scenario, run_in_process
 
 from uavcover.params import ParameterError, Scenario
 from uavcover.scenarios import HEADING_SPREAD_DEG, draw_entry
@@ -85,7 +85,7 @@ def test_a_drawn_scenario_reaches_the_scenario_and_its_summary():
     ],
 )
 def test_bad_scenario_keys_get_one_line_and_exit_2(tmp_path, override, words):
-    proc = run_cli([override, "sim=kinematic", "hydra.run.dir=run"], tmp_path)
+    proc = run_in_process([override, "sim=kinematic", "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0]

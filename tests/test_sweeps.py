@@ -102,6 +102,7 @@ def test_every_experiment_runs_end_to_end(tmp_path, experiment):
     assert f"[{experiment}] {2 * EXPERIMENTS[experiment]} ok, 0 failed" in proc.stderr
 
 
+@pytest.mark.slow  # a CLI sweep of 3 scenarios (7 s); make test draws them (test_scenarios)
 def test_a_sweep_flies_every_scenario_of_every_job(tmp_path):
     proc = sweep(
         tmp_path,
@@ -124,6 +125,7 @@ def test_a_sweep_flies_every_scenario_of_every_job(tmp_path):
     assert len(drawn.drop_duplicates()) == 3  # three different entries
 
 
+@pytest.mark.slow  # a CLI sweep (6 s): make test-all runs it, make test stays near 2 min
 def test_the_exported_example_run_is_the_paper_scenarios(tmp_path):
     # Figs. 10-11 draw the exported tau = 6 s run: of the 3 scenarios flown there, scenario 0
     proc = sweep(
@@ -185,6 +187,7 @@ def test_two_runs_of_the_same_config_give_identical_rows(tmp_path):
     pd.testing.assert_frame_equal(ra.drop(columns=drop), rb.drop(columns=drop))
 
 
+@pytest.mark.slow  # submitit's local executor (10 s); make test sweeps on the joblib launcher
 def test_sweep_through_submitit_local(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
     proc = sweep(
@@ -242,6 +245,7 @@ def test_a_damaged_cache_entry_does_not_verify(tmp_path, damage, what, caplog):
     assert "k" in line and what in line and "flown again" in line
 
 
+@pytest.mark.slow  # two CLI sweeps (10 s); make test checks each kind of damage on the cache
 def test_a_truncated_trajectory_is_flown_again_and_reproduce_sees_it(tmp_path, monkeypatch):
     """Before: `make reproduce` said "up to date" and Fig. 10 showed 0.4 % coverage."""
     import reproduce

@@ -3,7 +3,7 @@
 import re
 
 import pytest
-from conftest import run_cli
+from conftest import run_in_process
 
 from uavcover.flyable import envelope_error, flyable_interval, sixdof_flies
 from uavcover.params import ParameterError, Vehicle
@@ -48,7 +48,7 @@ def test_an_untrimmable_mass_names_vehicle_mass_kg():
     ["30", pytest.param("5", marks=pytest.mark.slow), pytest.param("200", marks=pytest.mark.slow)],
 )  # each ~8 s (a bisection over the trim envelope); the fast run keeps one side of the range
 def test_untrimmable_speed_exits_2_in_one_line_with_the_range(tmp_path, speed):
-    proc = run_cli([f"vehicle.speed_m_s={speed}", "hydra.run.dir=run"], tmp_path)
+    proc = run_in_process([f"vehicle.speed_m_s={speed}", "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr

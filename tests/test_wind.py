@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import compose_scenario, run_cli
+from conftest import compose_scenario, run_in_process
 
 from uavcover.kinematics import TurnModel
 from uavcover.mission import KinematicExecutor, run_mission
@@ -213,7 +213,7 @@ def test_wind_as_fast_as_the_aircraft_is_refused():
     ],
 )
 def test_bad_wind_input_is_one_line_and_exit_2(tmp_path, args, words):
-    proc = run_cli(["sim=kinematic", *args], cwd=tmp_path)
+    proc = run_in_process(["sim=kinematic", *args], cwd=tmp_path)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
