@@ -16,7 +16,7 @@ number, its output folder, the working directory, job logging, the ``.hydra`` co
 ``hydra.output_subdir`` is set, ``hydra.job.env_set``, the callbacks, the task on the config
 without its Hydra node, a failure caught into the return), setting the Hydra config once
 and returning the status, return value, overrides, task name and working folder without the
-config copies. tests/test_sweeps.py checks that a task sees the same config and the same
+config copies. tests/test_sweep_jobs.py checks that a task sees the same config and the same
 Hydra config both ways.
 """
 
