@@ -101,8 +101,10 @@ def run_in_process(args: list[str], cwd: Path, **extra_env: str) -> subprocess.C
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
                 main(list(args))
-            except SystemExit as ex:
+            except SystemExit as ex:  # as the interpreter ends: None is 0, a message is 1
                 status = ex.code if isinstance(ex.code, int) else int(ex.code is not None)
+                if ex.code is not None and not isinstance(ex.code, int):
+                    err.write(f"{ex.code}\n")
             except Exception:  # noqa: BLE001 (what the interpreter would print and exit 1 on)
                 err.write(traceback.format_exc())
                 status = 1
