@@ -373,7 +373,7 @@ def _reproduce(args) -> int:
             *args.overrides,
         ]
         status = run(sweep)
-        if status == 3:  # every run flew; some ended before the exit or their budget (warned)
+        if status == 3:  # every run flew; some ended early or entered a no-fly zone (warned)
             continue
         if status != 0:
             unfinished.add(name)

@@ -238,6 +238,84 @@ def test_boundary_entries_are_accepted_within_the_tolerance():
 ZONE = "POLYGON ((100 100, 300 100, 300 300, 100 300, 100 100))"
 
 
+def _square_file(path, entry_xy, zones=(), exit_xy=(500.0, 500.0)):
+    """A 600 m square field as GeoJSON in degrees (near 52.3 N 13.4 E), local x = north and
+    y = east metres turned to degrees with a flat scale: the entry and exit Points, and
+    no-fly zones as local-metre polygons."""
+    lat0, lon0 = 52.3, 13.4
+    k_lat, k_lon = 1.0 / 111_200.0, 1.0 / (111_200.0 * math.cos(math.radians(lat0)))
+
+    def deg(geom):
+        return shapely.transform(geom, lambda c: c[:, ::-1] * [k_lon, k_lat] + [lon0, lat0])
+
+    def feature(geom, props):
+        geometry = shapely.geometry.mapping(deg(geom))
+        return {"type": "Feature", "properties": props, "geometry": geometry}
+
+    feats = [feature(shapely.box(0, 0, 600, 600), {})]
+    feats += [feature(z, {"no_fly": True}) for z in zones]
+    feats += [
+        feature(shapely.Point(*entry_xy), {"role": "entry", "heading_deg": 45}),
+        feature(shapely.Point(*exit_xy), {"role": "exit"}),
+    ]
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": feats}))
+    return path
+
+
+def test_a_file_entry_digitised_on_the_edge_is_moved_onto_it(tmp_path):
+    """An entry Point a GIS put on the field's edge lands millimetres to decimetres off it once
+    projected (2-16 mm on the stress fields, rounding to 6 decimals ~0.1 m): within
+    ``FILE_POINT_SNAP_M`` it is moved onto the boundary; farther out it is refused, the
+    message giving that reach. A typed ``mission.entry`` keeps the rounding tolerance."""
+    from uavcover.regions import FILE_POINT_SNAP_M
+
+    path = tmp_path / "edge.geojson"
+    for off in (0.004, 0.05, 0.3):  # west of the edge y = 0 [m]
+        area = load_area(str(_square_file(path, (300.0, -off))))
+        x, y, _ = area.entry
+        gap = float(shapely.distance(area.region, shapely.Point(x, y)))
+        assert gap <= boundary_tolerance_m(area.region), off
+        minx, miny, maxx, _ = area.region.bounds  # the frame is centred: the west edge is miny
+        assert y == pytest.approx(miny, abs=0.05) and x == pytest.approx((minx + maxx) / 2, abs=1)
+        build_region(compose_scenario([f"region={path}"]))
+    _square_file(path, (300.0, -2.0 * FILE_POINT_SNAP_M))
+    with pytest.raises(ParameterError, match=r"entry Point.*within 0.5 m.*outside"):
+        compose_scenario([f"region={path}"])
+    inside = load_area(str(_square_file(path, (300.0, 20.0))))
+    assert inside.entry[1] == pytest.approx(inside.region.bounds[1] + 20.0, abs=0.1)  # left be
+
+
+def _ring(x, y, r_in, r_out):
+    return shapely.Point(x, y).buffer(r_out).difference(shapely.Point(x, y).buffer(r_in))
+
+
+@pytest.mark.parametrize("planner", ["rhc", "boustrophedon", "spiral"])
+def test_zones_that_enclose_the_entry_are_bad_input_for_every_planner(tmp_path, planner):
+    """A ring of zones round the entry: rhc flew 51-53 m through it (exit status 0); now every
+    planner refuses before flying, naming the entry."""
+    path = _square_file(tmp_path / "ring.geojson", (100.0, 100.0), [_ring(100, 100, 60, 90)])
+    proc = run_in_process([f"region={path}", f"planner={planner}", *KINEMATIC], tmp_path)
+    one_line_exit_2(proc, "the region file's entry Point", "no-fly zones enclose it")
+
+
+def test_enclosure_is_a_closed_ring_of_zones_and_names_the_point_inside():
+    from uavcover.regions import check_joined
+
+    halves = [  # two zones that together close a ring round (100, 100)
+        _ring(100, 100, 60, 90).intersection(shapely.box(0, 0, 100, 600)),
+        _ring(100, 100, 60, 90).intersection(shapely.box(100, 0, 600, 600)),
+    ]
+    closed = shapely.union_all(halves)
+    with pytest.raises(ParameterError, match=r"^mission.entry=\(100, 100\): no-fly zones"):
+        check_joined(closed, (100.0, 100.0), (500.0, 500.0))
+    with pytest.raises(ParameterError, match=r"^mission.exit=\(100, 100\): no-fly zones"):
+        check_joined(closed, (500.0, 500.0), (100.0, 100.0))
+    check_joined(closed, (95.0, 110.0), (100.0, 100.0))  # both inside: joined
+    gap = closed.difference(shapely.box(95, 0, 105, 100))  # a 10 m gap in the ring
+    check_joined(gap, (100.0, 100.0), (500.0, 500.0))
+    check_joined(closed, (500.0, 20.0), (500.0, 500.0))  # both outside
+
+
 def test_an_entry_in_a_no_fly_zone_is_blamed_on_the_zone():
     with pytest.raises(ParameterError) as err:
         compose_scenario([f"no_fly='{ZONE}'", "mission.entry.x_m=200", "mission.entry.y_m=200"])
@@ -269,6 +347,63 @@ def test_max_steps_is_derived_from_the_budget():
     assert compose_scenario(["mission.max_steps=7"]).step_limit == 7
     with pytest.raises(ParameterError, match="mission.max_steps"):
         compose_scenario(["mission.max_steps=0"])
+
+
+def test_a_flight_into_a_no_fly_zone_warns_and_exits_3(tmp_path):
+    """No-fly zones are a hard constraint, so a run whose flown path entered one (rhc in light
+    turbulence crossing the pylons' corridor, 31.4 m, results/wind.csv) warns in one line and
+    exits 3 with its files written, as a mission that ended early does; it used to exit 0."""
+    args = [
+        "experiment=wind",
+        "region=de_wheat_pylons",
+        "planner=rhc",
+        "planner.wind_aware=true",
+        "wind.speed_m_s=0",
+        "wind.from_deg=45",
+        "wind.intensity=light",
+        "wind.seed=0",
+        "export.files=false",
+        "hydra.run.dir=run",
+    ]
+    proc = run_in_process(args, tmp_path)
+    assert proc.returncode == 3, proc.stderr
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["no_fly_violation_m"] > 0.0
+    lines = [line for line in proc.stderr.strip().splitlines() if "warning" in line]
+    assert lines[-1].startswith("uavcover: warning: the flown path entered a no-fly zone for ")
+    assert f"{summary['no_fly_violation_m']:.1f} m" in lines[-1]
+
+
+@pytest.mark.slow
+def test_a_sweep_names_its_runs_that_entered_a_no_fly_zone(tmp_path):
+    """The sweep's form of the same: every run flies and gets its row, then one warning line
+    names the runs that entered a zone (at most ``cli.SWEEP_NAMED``) and the exit status is 3."""
+    args = [
+        "-m",
+        "experiment=wind",
+        "region=de_wheat_pylons",
+        "planner=rhc",
+        "planner.wind_aware=true",
+        "wind.speed_m_s=0",
+        "wind.from_deg=45,90",
+        "wind.intensity=light",
+        "wind.seed=0",
+        "hydra/launcher=basic",
+        "results_dir=res",
+        "hydra.sweep.dir=multirun",
+    ]
+    proc = run_in_process(args, tmp_path)
+    assert proc.returncode == 3, proc.stderr
+    import pandas as pd
+
+    rows = pd.read_csv(tmp_path / "res" / "wind.csv")
+    assert (rows["status"] == "ok").all() and len(rows) == 2
+    entered = rows[rows["no_fly_violation_m"] > 0]
+    last = proc.stderr.strip().splitlines()[-1]
+    head = f"uavcover: warning: {len(entered)} run(s) of wind entered a no-fly zone"
+    assert last.startswith(head)
+    degs = entered["overrides"].str.extract(r"from_deg=(\d+)")[0]
+    assert all(f"wind.from_deg={d}" in last for d in degs)
 
 
 def test_a_mission_stopped_by_max_steps_warns_and_exits_3(tmp_path):

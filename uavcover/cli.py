@@ -44,7 +44,11 @@ log = logging.getLogger("uavcover")
 EXIT_BAD_INPUT = 2
 EXIT_ABNORMAL_END = 3
 """A mission that ended other than at the exit or with its budget spent (``max_steps``, or
-``stall`` on the 6-DOF): its files are written, a warning says why, and the exit status is 3."""
+``stall`` on the 6-DOF), or whose flown path entered a no-fly zone: its files are written, a
+warning says why, and the exit status is 3."""
+SWEEP_NAMED = 5
+"""Runs a sweep's no-fly warning names (the table has the rest): a gusty wind sweep can have
+dozens, and the warning stays one readable line."""
 OUTPUT_FILES = (
     "trajectory.csv",
     "summary.json",
@@ -463,6 +467,13 @@ def _app(cfg: DictConfig) -> dict:
         raise SystemExit(EXIT_ABNORMAL_END)
     for note in notes:  # the mission ended short of its exit, legs across a no-fly zone
         sys.stderr.write(f"uavcover: warning: {note}\n")
+    if summary["no_fly_violation_m"] > 0.0:  # the hard constraint broken in flight
+        sys.stderr.write(
+            f"uavcover: warning: the flown path entered a no-fly zone for "
+            f"{summary['no_fly_violation_m']:.1f} m (no_fly_violation_m); files written; exit "
+            f"status {EXIT_ABNORMAL_END}\n"
+        )
+        raise SystemExit(EXIT_ABNORMAL_END)
     return summary
 
 
@@ -597,6 +608,18 @@ def main(argv: list[str] | None = None) -> None:
             f"{LAST_SWEEP['experiment']} ended before the exit or their budget: "
             + "; ".join(LAST_SWEEP["early"])
             + f"; exit status {EXIT_ABNORMAL_END}\n"
+        )
+        raise SystemExit(EXIT_ABNORMAL_END)
+    if LAST_SWEEP.get("entered"):  # every run flew, but some crossed a no-fly zone
+        runs = LAST_SWEEP["entered"]
+        named = "; ".join(runs[:SWEEP_NAMED]) + (
+            f"; and {len(runs) - SWEEP_NAMED} more (no_fly_violation_m in the table)"
+            if len(runs) > SWEEP_NAMED
+            else ""
+        )
+        sys.stderr.write(
+            f"uavcover: warning: {len(runs)} run(s) of {LAST_SWEEP['experiment']} entered a "
+            f"no-fly zone: {named}; exit status {EXIT_ABNORMAL_END}\n"
         )
         raise SystemExit(EXIT_ABNORMAL_END)
 

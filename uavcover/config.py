@@ -35,7 +35,7 @@ from .params import (
 )
 from .planners import registry
 from .planners.survey import SurveySettings
-from .regions import Area, check_entry_exit, load_area, region_label
+from .regions import FILE_POINT_SNAP_M, Area, check_entry_exit, load_area, region_label
 from .scenarios import draw_entry
 
 CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
@@ -527,7 +527,14 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
             index=index,
         )
         sources = ((f"scenario {index}'s drawn entry", ""), sources[1])
-    check_entry_exit(area.region, area.no_fly, (entry.x_m, entry.y_m), exit_xy, *sources)
+    check_entry_exit(
+        area.region,
+        area.no_fly,
+        (entry.x_m, entry.y_m),
+        exit_xy,
+        *sources,
+        entry_tolerance_m=FILE_POINT_SNAP_M if sources[0] == FILE_ENTRY else None,
+    )
     max_steps = m["max_steps"]
     if max_steps is not None:
         max_steps = _finite(max_steps, "mission.max_steps")

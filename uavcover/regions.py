@@ -286,7 +286,7 @@ def area_from_features(features, crs, path: Path, field: str = "region") -> Area
     entry = exit_ = None
     if "entry" in points:
         p, heading = points["entry"]
-        q = frame.to_local(p)
+        q = snap_onto(region, frame.to_local(p), FILE_POINT_SNAP_M)
         entry = (q.x, q.y, None if heading is None else math.radians(heading))
     if "exit" in points:
         q = frame.to_local(points["exit"][0])
@@ -299,6 +299,24 @@ BOUNDARY_TOLERANCE_REL = 1e-6
 its boundary (floating-point points on an edge are a rounding off it)."""
 BOUNDARY_TOLERANCE_MIN_M = 1e-3
 """... and never less than 1 mm."""
+
+
+FILE_POINT_SNAP_M = 0.5
+"""A region file's entry Point this far outside the region at most is moved onto its boundary
+[m]. A gate digitised on the field's edge in a GIS lands off that edge once projected to local
+metres: an edge straight in degrees is not quite straight in metres (2-16 mm on fields of a
+kilometre), and GeoJSON's recommended 6 decimals of a degree round a point by up to ~0.1 m.
+Half a metre is below anything a flight could notice and well above both."""
+
+
+def snap_onto(region: BaseGeometry, point: shapely.Point, reach_m: float) -> shapely.Point:
+    """``point`` moved to the nearest point of ``region`` if it lies outside by at most
+    ``reach_m`` [m]; otherwise (inside, or farther out) as it is."""
+    if shapely.intersects(region, point):
+        return point
+    if float(shapely.distance(region, point)) > reach_m:
+        return point
+    return shapely.Point(shapely.get_coordinates(shapely.shortest_line(region, point))[0])
 
 
 def boundary_tolerance_m(region: BaseGeometry) -> float:
@@ -317,9 +335,12 @@ def check_entry_exit(
     exit_xy: tuple[float, float],
     entry_src: tuple[str, str] = ("mission.entry", ""),
     exit_src: tuple[str, str] = ("mission.exit", ""),
+    entry_tolerance_m: float | None = None,
 ) -> None:
-    """The entry must lie in the region (within ``boundary_tolerance_m`` of it) and neither
-    entry nor exit in a no-fly zone; ``ParameterError`` naming where the point came from
+    """The entry must lie in the region (within ``entry_tolerance_m`` of it, by default
+    ``boundary_tolerance_m``; a region file's entry was moved onto the boundary from up to
+    ``FILE_POINT_SNAP_M`` out), neither entry nor exit in a no-fly zone, and the zones must not
+    enclose either (``check_joined``); ``ParameterError`` naming where the point came from
     (``src`` = (label, hint): the config key, the file's Point, or the default corner rule)."""
     for (label, hint), (x, y) in ((entry_src, entry_xy), (exit_src, exit_xy)):
         if not no_fly.is_empty and shapely.intersects_xy(no_fly, x, y):
@@ -328,17 +349,51 @@ def check_entry_exit(
                 f"{label}=({x:g}, {y:g}): lies on or inside a no-fly zone (bounds "
                 f"{_rounded(zone.bounds)}); it must be outside every no-fly zone{hint}"
             )
+    if not no_fly.is_empty:
+        check_joined(no_fly, entry_xy, exit_xy, entry_src, exit_src)
     x, y = entry_xy
     label, hint = entry_src
     if shapely.intersects_xy(region, x, y):
         return
     gap = float(shapely.distance(region, shapely.Point(x, y)))
-    tol = boundary_tolerance_m(region)
+    tol = boundary_tolerance_m(region) if entry_tolerance_m is None else entry_tolerance_m
     if gap > tol:
         raise ParameterError(
             f"{label}=({x:g}, {y:g}): must lie inside the region or within {tol:.2g} m of its "
             f"boundary; it is {gap:.3g} m outside (region bounds {_rounded(region.bounds)}){hint}"
         )
+
+
+def check_joined(
+    no_fly: BaseGeometry,
+    entry_xy: tuple[float, float],
+    exit_xy: tuple[float, float],
+    entry_src: tuple[str, str] = ("mission.entry", ""),
+    exit_src: tuple[str, str] = ("mission.exit", ""),
+) -> None:
+    """``ParameterError`` if no path joins the entry and the exit outside the no-fly zones
+    (both outside every zone): the zones close a ring round one of them, which is named (the
+    entry if both are shut in, each on its own). The plane outside the zones is cut to a box a
+    metre beyond the zones and both points, so its one outer piece runs all round."""
+    points = shapely.multipoints([entry_xy, exit_xy])
+    minx, miny, maxx, maxy = shapely.union(no_fly.envelope, points.envelope).bounds
+    frame = shapely.box(minx - 1.0, miny - 1.0, maxx + 1.0, maxy + 1.0)
+    pieces = shapely.get_parts(shapely.difference(frame, no_fly))
+
+    def piece(xy) -> int:
+        hits = shapely.intersects_xy(pieces, *xy)
+        return int(hits.argmax()) if hits.any() else -1
+
+    i, j = piece(entry_xy), piece(exit_xy)
+    if i == j:
+        return
+    outer = int(shapely.intersects(pieces, frame.exterior).argmax())
+    (label, hint), (x, y) = (entry_src, entry_xy) if i != outer else (exit_src, exit_xy)
+    raise ParameterError(
+        f"{label}=({x:g}, {y:g}): no-fly zones enclose it, so no path joins the entry and the "
+        f"exit without crossing one; allowed: an entry and exit with a way between them round "
+        f"the zones{hint}"
+    )
 
 
 def _part_at(geom: BaseGeometry, x: float, y: float) -> BaseGeometry:

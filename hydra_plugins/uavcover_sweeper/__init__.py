@@ -126,6 +126,12 @@ class UavcoverSweeper(BasicSweeper):
                     for _, r in frame.iterrows()
                     if r.get("status") == "ok" and r.get("end_reason") not in NORMAL_ENDS
                 ],
+                entered=[
+                    f"{r.get('overrides') or 'tau=' + str(r.get('tau_s'))}: "
+                    f"{float(r['no_fly_violation_m']):.1f} m"
+                    for _, r in frame.iterrows()
+                    if r.get("status") == "ok" and float(r.get("no_fly_violation_m") or 0.0) > 0.0
+                ],
             )
         finally:
             dir_lock.release()
