@@ -1,6 +1,7 @@
 """mission.plan's fence holds the mission, geometrically, and its settings' bad input."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -170,3 +171,39 @@ def test_an_energy_end_warns_in_one_line_and_exits_0(tmp_path):
     assert len(warnings) == 1 and "energy" in warnings[0] and "from the exit" in warnings[0]
     meta = json.loads((tmp_path / "run" / "mission.plan").read_text())["uavcover"]
     assert meta["end_reason"] == "energy" and not meta["reached_exit"]
+
+
+# --- the landing approach round no-fly zones --------------------------------------------
+
+
+def _bent_path():
+    """A survey path east 600 m, then north 250 m to the exit: the glide from 343 m back
+    along it (on the east leg) to the exit runs along the chord, inside the bend."""
+    east = np.column_stack([np.linspace(0, 600, 13), np.zeros(13)])
+    north = np.column_stack([np.full(6, 600.0), np.linspace(0, 250, 6)])
+    return np.vstack([east, north[1:]])
+
+
+def test_a_glide_that_would_cross_a_zone_lands_from_a_clear_bearing():
+    """The glide is straight from the approach point to the landing, so a path that bends
+    round a zone near its end put the glide (its chord) through the zone: 26-43 m of plan legs
+    in a zone on unseen fields. The approach moves round the landing point to the nearest
+    bearing whose leg, loiter and glide keep the margin; a glide still approach_m long."""
+    from uavcover.export.route import approach_m, build_route, clear_approach
+
+    wps = _bent_path()
+    zone = shapely.box(540, 60, 585, 150)  # inside the bend, 15 m off the path
+    plain = build_route(wps, 120.0, 45.0, "land")
+    assert shapely.intersects(plain.legs(), zone)  # the chord cuts it
+    route = build_route(wps, 120.0, 45.0, "land", no_fly=zone, no_fly_margin_m=15.0)
+    assert not shapely.intersects(route.legs(), zone.buffer(15.0))
+    app = next(i.xy for i in route.items if i.kind == "loiter_to_alt")
+    land = next(i.xy for i in route.items if i.kind == "land")
+    assert math.hypot(app[0] - land[0], app[1] - land[1]) == pytest.approx(approach_m())
+    assert not shapely.intersects(shapely.Point(app).buffer(45.0), zone.buffer(15.0))
+    # the path's own approach is kept where it is clear, and so is one no bearing clears
+    own = next(i.xy for i in plain.items if i.kind == "loiter_to_alt")
+    far = shapely.box(-900, 900, -800, 1000)
+    assert clear_approach(own, land, (600.0, 0.0), 45.0, far, 15.0) == own
+    ring = shapely.Point(land).buffer(500).difference(shapely.Point(land).buffer(100))
+    assert clear_approach(own, land, (600.0, 0.0), 45.0, ring, 15.0) == own

@@ -204,3 +204,26 @@ def test_the_turn_onto_the_way_home_swings_away_from_a_zone_beside_the_vehicle()
     reach = planner.home((start.x_m, start.y_m), start.psi_rad, 0.0)[0]
     flown = float(np.sum(np.hypot(np.diff(path.x), np.diff(path.y))))
     assert reach == pytest.approx(flown, rel=0.01)
+
+
+def test_in_a_steady_wind_the_turn_home_never_swings_into_a_zone():
+    """In a 5 m/s wind the turn home at the rate bound has an 83 m ground radius, against the
+    45 m the routes keep off the zones: on de_oilseed_strip every turn onto the way home from
+    where rhc turned home (21 m from a pylon's keep-out, heading at it) ran into the zone, and
+    rhc flew 48 m through it on the 3-DOF itself. Where no way home keeps out of the keep-out,
+    rhc goes on with its own zone-checked candidates and lays the path out again next step."""
+    result = fly(
+        [
+            "region=de_oilseed_strip",
+            "exit_reserve=dubins",
+            "constraint=energy",
+            "power=maneuver",
+            "wind=steady",
+            "wind.speed_m_s=5",
+            "wind.from_deg=250",
+        ]
+    )
+    s = result.summary()
+    assert s["no_fly_violation_m"] == 0.0
+    assert flown_clearance_m(result) >= kept_margin_m(result) - 1.0  # the margin, to a step
+    assert s["end_reason"] == "exit"

@@ -70,7 +70,8 @@ def build_mission(
     end = str(export["end"])
     wps = waypoints(path_xy[:, 0], path_xy[:, 1], float(export["waypoint_tolerance_m"]))
     trigger = summary.get("trigger_distance_m")  # a camera's (sensor=camera), else absent
-    route = build_route(wps, altitude, turn_radius_m(summary), end, trigger)
+    zone_margin = float(summary.get("no_fly_margin_m") or 0.0)  # the planners' margin
+    route = build_route(wps, altitude, turn_radius_m(summary), end, trigger, no_fly, zone_margin)
     base = shapely.unary_union([region, no_fly]) if not no_fly.is_empty else region
     legs = route.legs()
     flight = np.vstack([sample_points([legs, *route.expected_flight]), flown_xy])

@@ -9,7 +9,9 @@ whichever is nearer; the vehicle climbs along that leg. The end is either
 - ``land``: a landing at the path's last point (the exit when the mission reached it):
   ``DO_LAND_START``, a loiter-to-altitude at the approach point ``APPROACH_ALT_M`` /
   tan(``GLIDE_SLOPE_DEG``) back along the path, descending there to ``APPROACH_ALT_M``,
-  then ``NAV_LAND`` down the glide slope; or
+  then ``NAV_LAND`` down the glide slope (where the path's own approach, its chord, would
+  cross a no-fly zone, the approach point moves round the landing point to the nearest
+  bearing whose glide, loiter and leg to it keep out of the zones: ``clear_approach``); or
 - ``rtl``: the survey to its last point, then ``RETURN_TO_LAUNCH`` (straight home at the
   return altitude, loitering over home).
 
@@ -101,16 +103,63 @@ def approach_m() -> float:
     return APPROACH_ALT_M / math.tan(math.radians(GLIDE_SLOPE_DEG))
 
 
+APPROACH_BEARINGS = 72
+"""Bearings round the landing point tried for an approach clear of the no-fly zones (every
+5 deg, nearest the path's own approach first; ``clear_approach``)."""
+
+
+def clear_approach(
+    app: tuple[float, float],
+    land: tuple[float, float],
+    before: tuple[float, float],
+    radius_m: float,
+    no_fly: BaseGeometry | None,
+    margin_m: float = 0.0,
+) -> tuple[float, float]:
+    """The landing's approach point: ``app`` (on the path, the glide's length before its
+    end) if the leg to it from ``before`` (the last survey waypoint), its loiter circle of
+    ``radius_m`` and the straight glide from it to ``land`` keep ``margin_m`` off the no-fly
+    zones; else the point ``approach_m`` from ``land`` on the nearest bearing (of
+    ``APPROACH_BEARINGS``, either way from ``app``'s) where all three do; failing that, the
+    same with the zones themselves kept out of (no margin); ``app`` if none does (the plan
+    then warns of its legs in a zone). The glide is a straight line, so where the path's
+    last few hundred metres bend round a zone the glide along their chord cut through it
+    (26-43 m on fields with zones near the exit)."""
+    if no_fly is None or no_fly.is_empty:
+        return app
+    a0 = math.atan2(app[1] - land[1], app[0] - land[0])
+    d = approach_m()
+    step = 2.0 * math.pi / APPROACH_BEARINGS
+    bearings = [
+        a0 + sign * k * step for k in range(1, APPROACH_BEARINGS // 2 + 1) for sign in (1, -1)
+    ]
+    candidates = [app] + [(land[0] + d * math.cos(a), land[1] + d * math.sin(a)) for a in bearings]
+    for keep_out in ([no_fly.buffer(margin_m)] if margin_m > 0 else []) + [no_fly]:
+        for p in candidates:
+            parts = [
+                shapely.LineString([before, p]),
+                shapely.LineString([p, land]),
+                circle(p, radius_m),
+            ]
+            if not shapely.intersects(keep_out, shapely.GeometryCollection(parts)):
+                return p
+    return app
+
+
 def build_route(
     wps: np.ndarray,
     altitude_m: float,
     turn_radius_m: float,
     end: str,
     trigger_distance_m: float | None = None,
+    no_fly: BaseGeometry | None = None,
+    no_fly_margin_m: float = 0.0,
 ) -> Route:
     """The mission over the thinned survey path ``wps`` (n >= 2, [m]) at ``altitude_m``
     [m], loiters of ``turn_radius_m`` [m], ending by ``end`` (``land`` or ``rtl``); with
-    ``trigger_distance_m`` [m] (a camera), the survey between camera trigger items."""
+    ``trigger_distance_m`` [m] (a camera), the survey between camera trigger items; with
+    ``no_fly``, a landing approach that keeps ``no_fly_margin_m`` off the zones (or out of
+    them) where one does (``clear_approach``)."""
     wps = np.asarray(wps, dtype=float)
     s = arc_lengths(wps)
     total = s[-1]
@@ -129,6 +178,8 @@ def build_route(
         keep = (s > s_takeoff) & (s < s_app)
         survey = [tuple(map(float, p)) for p in wps[keep]]
         land = (float(wps[-1, 0]), float(wps[-1, 1]))
+        before = survey[-1] if survey else takeoff
+        app = clear_approach(app, land, before, turn_radius_m, no_fly, no_fly_margin_m)
         items += _camera(trigger_distance_m, [Item("waypoint", p, altitude_m) for p in survey])
         items += [
             Item("land_start", app, 0.0),

@@ -57,6 +57,33 @@ class WayHome:
                 return (float(self.nodes[j, 0]), float(self.nodes[j, 1])), float(self.rest[j])
         return None
 
+    def first_legs(
+        self, point: tuple[float, float], count: int
+    ) -> list[tuple[tuple[float, float], float]]:
+        """``first_leg``'s alternatives: up to ``count`` first legs in sight of ``point``
+        (the goal, if in sight, first), each with the length of its route's rest [m],
+        shortest route first."""
+        (x, y), (gx, gy) = point, self.goal
+        legs: list[tuple[tuple[float, float], float]] = []
+        if self.space.clear(np.array([x, gx]), np.array([y, gy])):
+            legs.append((self.goal, 0.0))
+        if not len(self.nodes):
+            return legs
+        length = np.hypot(self.nodes[:, 0] - x, self.nodes[:, 1] - y) + self.rest
+        order = np.argsort(length, kind="stable")
+        for lo in range(0, len(order), FIRST_LEG_BATCH):
+            if len(legs) >= count:
+                break
+            batch = order[lo : lo + FIRST_LEG_BATCH]
+            seen = self.space.clear_many(
+                np.stack([np.broadcast_to((x, y), (len(batch), 2)), self.nodes[batch]], axis=1)
+            )
+            for j in batch[np.flatnonzero(seen)]:
+                legs.append(
+                    ((float(self.nodes[j, 0]), float(self.nodes[j, 1])), float(self.rest[j]))
+                )
+        return legs[:count]
+
     def _hops(self) -> np.ndarray:
         if self._next is None:  # the route graph's shortest-path tree to the goal, once
             graph = self.space.visibility_graph(np.vstack([self.goal, self.nodes]))

@@ -41,6 +41,10 @@ keeps none): what the follower's tracking of the path home (``lay_out_home``) an
 price."""
 
 
+HOME_FIRST_LEGS = 12
+"""First legs (the shortest routes' in sight) ``lay_out_home`` tries for a way home that keeps
+out of the keep-out when the one the reserve priced does not."""
+
 OVERHEAD_AFTER = 0.1
 """In a wind, rhc scales its reserve by the measured overhead once this fraction of the
 battery is drawn (the surveys' ``follower.BUDGET_CHECK_AFTER``, for the same reason)."""
@@ -362,10 +366,13 @@ class RecedingHorizonPlanner:
         s = 0.0 if outcome.arrival else priority(outcome.remaining, outcome.reserve)
         self.homing = self.homing or s == 0.0  # S of eqs. (9)-(10), boundary aside
         if self.homing and self.dubins_reserve and not outcome.arrival:
-            # turn home along the path the reserve priced at the last step's end, here
+            # turn home along the path the reserve priced at the last step's end, here; where
+            # every such path runs into the keep-out, the step's own candidate (checked
+            # against the zones like every other), and the path tried again after it
             self.path_home = self.lay_out_home(state)
-            self.step_s = HOMING_GUIDANCE_S
-            return self.follow_home(state, energy_j, len(memo))
+            if self.path_home is not None:
+                self.step_s = HOMING_GUIDANCE_S
+                return self.follow_home(state, energy_j, len(memo))
         return Decision(float(best), cost, s, len(memo), outcome, x, y, psi, homing=s == 0.0)
 
     # -- the path home (exit_reserve=dubins) ---------------------------------------------------
@@ -423,18 +430,31 @@ class RecedingHorizonPlanner:
         line = shapely.LineString([pose[:2], point])
         return float(shapely.distance(self.airspace.keep_out, line)) < 2.0 * self.turn_m
 
-    def lay_out_home(self, state: Pose) -> RefPath:
+    def lay_out_home(self, state: Pose) -> RefPath | None:
         """The path home the heading-aware reserve prices from ``state``, sampled every
         ``survey.SAMPLE_M``: the turn at the bound to face the route's first node and
         straight to it (``dubins.to_point``), then the rest of the route with its corners
         rounded at the bound (``round_corners``); (a node beside the vehicle, inside both
-        turning circles: straight ahead two turn radii first)."""
+        turning circles: straight ahead two turn radii first). Where that path runs into the
+        keep-out, the shortest one that does not (``_clear_home``); None if none does."""
         pose = (state.x_m, state.y_m, state.psi_rad)
         routes, first, rest = self.route_home(pose[:2])
+        x, y = self._home_xy(pose, first, rest, routes, self.first_path(pose, first, rest, routes))
+        if self.zoned and not self.airspace.clear(x, y):
+            clear = self._clear_home(pose, routes)
+            if clear is None:
+                return None
+            x, y = clear
+        psi = headings(x, y)
+        return RefPath(x, y, psi, polyline_omega(x, y, psi, self.speed), 0, 0)
+
+    def _home_xy(self, pose, first, rest, routes, path) -> tuple[np.ndarray, np.ndarray]:
+        """The samples of the way home from ``pose``: ``path`` to the route's first node
+        ``first`` (None: straight ahead two turn radii, then the turn to face it), then the
+        rest of the route with its corners rounded at the bound [m]."""
         route = np.array([first], dtype=float) if routes is None else routes.route_from(first)
         first = (float(route[0, 0]), float(route[0, 1]))
         lead: list[dubins.Segment] = []
-        path = self.first_path(pose, first, rest, routes)
         if path is None:
             lead = [dubins.Segment("S", 2.0 * self.turn_m)]
             path = dubins.to_point(dubins.end_pose(lead, pose, self.turn_m), first, self.turn_m)
@@ -442,9 +462,33 @@ class RecedingHorizonPlanner:
         rx, ry = round_corners(route, self.turn_m)
         x, y = np.concatenate((x, rx[1:])), np.concatenate((y, ry[1:]))
         keep = np.concatenate(([True], np.hypot(np.diff(x), np.diff(y)) > 1e-6))
-        x, y = x[keep], y[keep]
-        psi = headings(x, y)
-        return RefPath(x, y, psi, polyline_omega(x, y, psi, self.speed), 0, 0)
+        return x[keep], y[keep]
+
+    def _clear_home(self, pose, routes: WayHome | None):
+        """The shortest way home from ``pose`` whose samples keep out of the keep-out, over
+        every Dubins path to each of the ``HOME_FIRST_LEGS`` shortest routes' first legs in
+        sight (``WayHome.first_legs``); None if none does. The first leg the reserve prices
+        is chosen by a straight sight line, and the turn onto it, at the ground radius of the
+        rate bound, can swing into a zone that no other turn onto it avoids: in a 5 m/s wind
+        (an 83 m ground radius against the 45 m the route keeps off the zones) rhc flew 48 m
+        through a pylon's zone on de_oilseed_strip on the 3-DOF itself."""
+        if routes is None:
+            return None
+        best = None
+        for first, rest in routes.first_legs(pose[:2], HOME_FIRST_LEGS):
+            if rest == 0.0:
+                paths = dubins.to_point_paths(pose, first, self.turn_m)
+            else:
+                nx, ny = routes.after(first)
+                heading = math.atan2(ny - first[1], nx - first[0])
+                paths = dubins.all_paths(pose, (first[0], first[1], heading), self.turn_m)
+            for path in paths:
+                if best is not None and path.length_m + rest >= best[0]:
+                    continue
+                x, y = self._home_xy(pose, first, rest, routes, path)
+                if self.airspace.clear(x, y):
+                    best = (path.length_m + rest, x, y)
+        return None if best is None else best[1:]
 
     def follow_home(self, state: Pose, energy_j: float, evaluations: int = 1) -> Decision:
         """The follower's command along the path home for the next ``HOMING_GUIDANCE_S``
