@@ -349,22 +349,24 @@ def test_max_steps_is_derived_from_the_budget():
         compose_scenario(["mission.max_steps=0"])
 
 
+GUSTY_PYLONS = [
+    "experiment=wind",
+    "region=de_wheat_pylons",
+    "planner=rhc",
+    "planner.wind_aware=true",
+    "wind.speed_m_s=0",
+    "wind.intensity=light",
+    "wind.seed=0",
+]
+"""A wind run in which rhc, in light turbulence, crosses the pylons' corridor (from 45 deg:
+31.4 m, results/wind.csv); ``wind.from_deg`` is added."""
+
+
 def test_a_flight_into_a_no_fly_zone_warns_and_exits_3(tmp_path):
-    """No-fly zones are a hard constraint, so a run whose flown path entered one (rhc in light
-    turbulence crossing the pylons' corridor, 31.4 m, results/wind.csv) warns in one line and
-    exits 3 with its files written, as a mission that ended early does; it used to exit 0."""
-    args = [
-        "experiment=wind",
-        "region=de_wheat_pylons",
-        "planner=rhc",
-        "planner.wind_aware=true",
-        "wind.speed_m_s=0",
-        "wind.from_deg=45",
-        "wind.intensity=light",
-        "wind.seed=0",
-        "export.files=false",
-        "hydra.run.dir=run",
-    ]
+    """No-fly zones are a hard constraint, so a run whose flown path entered one warns in one
+    line and exits 3 with its files written, as a mission that ended early does; it used to
+    exit 0."""
+    args = [*GUSTY_PYLONS, "wind.from_deg=45", "export.files=false", "hydra.run.dir=run"]
     proc = run_in_process(args, tmp_path)
     assert proc.returncode == 3, proc.stderr
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
@@ -378,21 +380,8 @@ def test_a_flight_into_a_no_fly_zone_warns_and_exits_3(tmp_path):
 def test_a_sweep_names_its_runs_that_entered_a_no_fly_zone(tmp_path):
     """The sweep's form of the same: every run flies and gets its row, then one warning line
     names the runs that entered a zone (at most ``cli.SWEEP_NAMED``) and the exit status is 3."""
-    args = [
-        "-m",
-        "experiment=wind",
-        "region=de_wheat_pylons",
-        "planner=rhc",
-        "planner.wind_aware=true",
-        "wind.speed_m_s=0",
-        "wind.from_deg=45,90",
-        "wind.intensity=light",
-        "wind.seed=0",
-        "hydra/launcher=basic",
-        "results_dir=res",
-        "hydra.sweep.dir=multirun",
-    ]
-    proc = run_in_process(args, tmp_path)
+    args = ["-m", *GUSTY_PYLONS, "wind.from_deg=45,90", "hydra/launcher=basic"]
+    proc = run_in_process([*args, "results_dir=res", "hydra.sweep.dir=multirun"], tmp_path)
     assert proc.returncode == 3, proc.stderr
     import pandas as pd
 
@@ -453,6 +442,18 @@ def test_lon_lat_degrees_typed_as_wkt_are_refused_with_the_unit():
     with pytest.raises(ParameterError, match=r"region: its area is .* m\^2; WKT is in local"):
         load_area(wkt)
     assert load_area("POLYGON ((0 0, 1 0, 1 1, 0 1, 0 0))").region.area == 1.0  # the floor
+
+
+def test_a_region_file_under_a_square_metre_is_refused_naming_the_file(tmp_path):
+    """Its message named only ``region`` and told of WKT's metres, which a file has none of."""
+    d = 0.000005  # degrees: ~0.4 x 0.6 m at 47 N
+    tiny = [[8.0, 47.0], [8.0 + d, 47.0], [8.0 + d, 47.0 + d], [8.0, 47.0 + d], [8.0, 47.0]]
+    path = geojson(tmp_path, [tiny])
+    with pytest.raises(ParameterError) as err:
+        load_area(str(path))
+    msg = str(err.value)
+    assert msg.startswith(f"region={str(path)!r}: its area is ") and "WKT" not in msg
+    assert "projected to metres" in msg and "at least 1 m^2" in msg
 
 
 def test_zones_covering_the_whole_region_are_blamed_on_the_zones():

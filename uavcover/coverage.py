@@ -41,9 +41,7 @@ def check_region(geom: BaseGeometry, field: str = "region"):
     if not geom.is_valid:
         why = shapely.is_valid_reason(geom)
         raise ParameterError(f"{field}: invalid polygon ({why}); rings must not self-intersect")
-    if geom.area <= 0:
-        raise ParameterError(f"{field}: must be a polygon of positive area")
-    return geom
+    return geom  # a valid polygon with a hull of positive area has positive area
 
 
 MIN_REGION_AREA_M2 = 1.0
@@ -52,14 +50,20 @@ camera footprint sees 7,854 m^2), which catches lon/lat degrees typed as WKT in 
 field of 0.009 x 0.004 degrees is 4e-5 m^2 read as metres)."""
 
 
-def check_region_size(geom: BaseGeometry, field: str = "region") -> BaseGeometry:
+def check_region_size(geom: BaseGeometry, field: str = "region", wkt: bool = True) -> BaseGeometry:
     """``geom`` if its area is at least ``MIN_REGION_AREA_M2``, else ``ParameterError``
-    naming ``field`` (with the hint that WKT is in metres)."""
+    naming ``field`` (for WKT, with the hint that it is in metres; a region file's is its
+    area once projected)."""
     if geom.area < MIN_REGION_AREA_M2:
+        hint = (
+            "WKT is in local metres (x north, y east) and lon/lat degrees come in a region "
+            "file (.geojson, .kml)"
+            if wkt
+            else "that is its area projected to metres"
+        )
         raise ParameterError(
-            f"{field}: its area is {geom.area:.3g} m^2; WKT is in local metres (x north, y "
-            "east) and lon/lat degrees come in a region file (.geojson, .kml); allowed: a "
-            f"region of at least {MIN_REGION_AREA_M2:g} m^2"
+            f"{field}: its area is {geom.area:.3g} m^2; {hint}; allowed: a region of at least "
+            f"{MIN_REGION_AREA_M2:g} m^2"
         )
     return geom
 

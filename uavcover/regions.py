@@ -282,7 +282,8 @@ def area_from_features(features, crs, path: Path, field: str = "region") -> Area
     no_fly = frame.to_local(shapely.union_all(zones)) if zones else shapely.MultiPolygon()
     if not no_fly.is_empty:
         region = _outside_zones(region, no_fly, f"{field}={str(path)!r}")
-    region = check_region_size(check_region(region, f"{field}={str(path)!r}"), field)
+    label = f"{field}={str(path)!r}"
+    region = check_region_size(check_region(region, label), label, wkt=False)
     entry = exit_ = None
     if "entry" in points:
         p, heading = points["entry"]

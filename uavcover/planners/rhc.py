@@ -409,12 +409,7 @@ class RecedingHorizonPlanner:
         does: the route is chosen by a straight sight line from the position, and the turn
         onto it can swing through a zone beside the vehicle (188 m into the farmyard of
         za_wheat_keyhole in a 7 m/s wind). The reserve prices the path that is flown."""
-        if rest == 0.0:
-            paths = dubins.to_point_paths(pose, first, self.turn_m)
-        else:
-            nx, ny = routes.after(first)
-            heading = math.atan2(ny - first[1], nx - first[0])
-            paths = dubins.all_paths(pose, (first[0], first[1], heading), self.turn_m)
+        paths = self._paths_onto(pose, first, rest, routes)
         if not paths:
             return None
         if self.zoned and len(paths) > 1 and self._zone_near(pose, first):
@@ -423,6 +418,16 @@ class RecedingHorizonPlanner:
                 if self.airspace.clear(x, y):
                     return path
         return paths[0]
+
+    def _paths_onto(self, pose, first: tuple[float, float], rest: float, routes):
+        """The Dubins candidates from ``pose`` onto a way home's first leg, shortest first: to
+        the exit (``rest`` 0), a turn then straight, any heading (``dubins.to_point_paths``);
+        to a route node, every word that passes it heading for the route's next point."""
+        if rest == 0.0:
+            return dubins.to_point_paths(pose, first, self.turn_m)
+        nx, ny = routes.after(first)
+        heading = math.atan2(ny - first[1], nx - first[0])
+        return dubins.all_paths(pose, (first[0], first[1], heading), self.turn_m)
 
     def _zone_near(self, pose, point: tuple[float, float]) -> bool:
         """Whether a turn-then-straight from ``pose`` to ``point`` may reach the keep-out:
@@ -476,13 +481,7 @@ class RecedingHorizonPlanner:
             return None
         best = None
         for first, rest in routes.first_legs(pose[:2], HOME_FIRST_LEGS):
-            if rest == 0.0:
-                paths = dubins.to_point_paths(pose, first, self.turn_m)
-            else:
-                nx, ny = routes.after(first)
-                heading = math.atan2(ny - first[1], nx - first[0])
-                paths = dubins.all_paths(pose, (first[0], first[1], heading), self.turn_m)
-            for path in paths:
+            for path in self._paths_onto(pose, first, rest, routes):
                 if best is not None and path.length_m + rest >= best[0]:
                     continue
                 x, y = self._home_xy(pose, first, rest, routes, path)
