@@ -862,6 +862,7 @@ def _wind_sweep(frame: pd.DataFrame) -> list[str]:
     out.append("")
     if not has_calm:
         out += [f"(No calm runs in the table: only {_listed(speeds)} m/s flown, no loss.)", ""]
+    out += _wind_no_fly(frame, planners, intensities)
 
     # 2. who wins where (wind-aware)
     aware_rows = frame[aware]
@@ -996,6 +997,44 @@ def _wind_sweep(frame: pd.DataFrame) -> list[str]:
                 f"{reach.high:+.1f}] | **{reach.verdict}** |"
             )
     return out + [""]
+
+
+def _wind_no_fly(frame: pd.DataFrame, planners: list, intensities: list) -> list[str]:
+    """The wind sweep's runs whose flown path entered a no-fly zone (``no_fly_violation_m``
+    > 0, at any mean wind), per planner, awareness and turbulence: how many, and the
+    deepest; a line saying none did, or nothing for a table without the column."""
+    if "no_fly_violation_m" not in frame:
+        return []
+    entered = frame["no_fly_violation_m"].fillna(0.0) > 0.0
+    if not entered.any():
+        return ["No run entered a no-fly zone.", ""]
+    zoned = sorted(frame.loc[entered, "region"].unique())
+    out = [
+        f"Runs whose flown path entered a no-fly zone ({int(entered.sum())} of {len(frame)}, "
+        f"all on {', '.join(zoned)}; a hard constraint broken, so `uavcover` exits 3 on each), "
+        "per planner over every mean wind, direction, seed and region, and the longest stretch "
+        "inside a zone:",
+        "",
+        "| planner | wind-aware | turbulence | runs | entered a no-fly zone | longest inside [m] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for planner in planners:
+        for is_aware in (True, False):
+            for intensity in intensities:
+                pick = (
+                    (frame["planner"] == planner)
+                    & (frame["wind_aware"] == is_aware)
+                    & (frame["wind_intensity"] == intensity)
+                )
+                if not pick.any():
+                    continue
+                inside = frame.loc[pick & entered, "no_fly_violation_m"]
+                worst = f"{inside.max():.1f}" if len(inside) else "0"
+                out.append(
+                    f"| {planner} | {'yes' if is_aware else 'no'} | {intensity} | "
+                    f"{int(pick.sum())} | {len(inside)} | {worst} |"
+                )
+    return [*out, ""]
 
 
 def wind_safety_section(frame: pd.DataFrame) -> list[str]:

@@ -179,6 +179,26 @@ def test_the_report_builds_from_a_fig10_11_table_of_one_scenario(tmp_path):
     assert claim.stats.pooled.n == 1 and "median over" not in text
 
 
+def test_the_wind_sweep_counts_the_runs_that_entered_a_zone():
+    """The wind sweep's report says how many runs entered a no-fly zone, per planner,
+    awareness and turbulence, with the longest stretch inside; with none, one line says so."""
+    frame = pd.read_csv(REPO / "results" / "wind.csv")
+    planners = list(dict.fromkeys(frame["planner"]))
+    intensities = list(dict.fromkeys(frame["wind_intensity"]))
+    frame["no_fly_violation_m"] = 0.0
+    none = report._wind_no_fly(frame, planners, intensities)
+    assert none == ["No run entered a no-fly zone.", ""]
+    pick = (frame["planner"] == "spiral") & frame["wind_aware"]
+    rows = frame.index[pick & (frame["wind_intensity"] == "light")][:3]
+    frame.loc[rows, "no_fly_violation_m"] = [4.0, 12.3, 0.5]
+    text = "\n".join(report._wind_no_fly(frame, planners, intensities))
+    assert f"(3 of {len(frame)}, all on " in text
+    runs = int(pick.sum() / 2)  # light and moderate alike
+    assert f"| spiral | yes | light | {runs} | 3 | 12.3 |" in text
+    assert f"| spiral | yes | moderate | {runs} | 0 | 0 |" in text
+    assert f"| rhc | no | light | {runs} | 0 | 0 |" in text
+
+
 def test_the_wind_safety_verdict_counts_a_run_that_enters_a_zone_as_unsafe():
     """A run that ends at the exit with energy left but entered the no-fly margin makes the
     safety check's verdict "not safe", and the run is named with how deep it went."""
