@@ -51,11 +51,14 @@ def test_budget_shorter_than_a_step_is_bad_input(tmp_path, args, words):
 
 def test_the_least_budget_that_flies_one_step_flies():
     least = 6.0 * Scenario().level_power_w / (11.1 * 0.9 * 3.6)  # one tau at level power [mAh]
+    e = Scenario().entry
+    # an exit one step could reach (a farther one is refused), 59 m off the diagonal flown
+    near = (e.x_m, e.y_m + 84.0)
     with pytest.raises(ParameterError, match="battery.capacity_mah"):
-        Scenario(battery=Battery(capacity_mah=least * 0.99))
-    s = Scenario(battery=Battery(capacity_mah=least * 1.01))
+        Scenario(battery=Battery(capacity_mah=least * 0.99), exit_xy=near)
+    s = Scenario(battery=Battery(capacity_mah=least * 1.01), exit_xy=near)
     result = run_mission(s).summary()
-    assert result["end_reason"] == "energy" and result["steps"] >= 1
+    assert result["end_reason"] in ("energy", "exit") and result["steps"] >= 1
 
 
 def test_tau_over_the_budget_names_tau_and_a_pattern_names_guidance():
@@ -225,10 +228,17 @@ def test_boundary_entries_are_accepted_within_the_tolerance():
     ring = shapely.from_wkt(wkt).exterior
     tol = boundary_tolerance_m(shapely.from_wkt(wkt))
     assert tol == pytest.approx(1e-3)
+    c = shapely.from_wkt(wkt).centroid  # an exit over 50 m (the capture radius) from each
     for f in [i / 30 for i in range(30)]:
         p = ring.interpolate(f, normalized=True)
         s = compose_scenario(
-            [f"region='{wkt}'", f"mission.entry.x_m={p.x!r}", f"mission.entry.y_m={p.y!r}"]
+            [
+                f"region='{wkt}'",
+                f"mission.entry.x_m={p.x!r}",
+                f"mission.entry.y_m={p.y!r}",
+                f"mission.exit.x_m={c.x!r}",
+                f"mission.exit.y_m={c.y!r}",
+            ]
         )
         build_region(s)
     with pytest.raises(ParameterError, match=r"mission.entry.*within 0.001 m.*outside"):
@@ -519,3 +529,103 @@ def test_an_entry_heading_into_a_zone_close_ahead_is_blamed_on_its_heading(tmp_p
     assert list(tmp_path.iterdir()) == []
     away = run_in_process([*args, "mission.entry.heading_deg=0"], tmp_path)
     assert away.returncode == 0, away.stderr
+
+
+# --- values past what is modelled, and spellings GIS tools use --------------------------------
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["vehicle.speed_m_s=1e9"], ["vehicle.speed_m_s=1000000000.0", "(0, 100]"]),
+        (["battery.capacity_mah=1e9"], ["battery.capacity_mah=1e+09", "24 h", "<= 4.526e+05"]),
+        (
+            ["constraint=time", "constraint.duration_s=1e6", "battery.capacity_mah=1e7"],
+            ["constraint.duration_s=1e+06", "<= 86400 [s]"],
+        ),
+        (["mission.exit.x_m=5000", "mission.exit.y_m=5000"], ["mission.exit=(5000, 5000)"]),
+        (["planner=boustrophedon", "planner.sweep_angle_deg=1e308"], ["[-360, 360]"]),
+        (["planner=null"], ["planner=null", "allowed: boustrophedon, rhc, spiral"]),
+    ],
+    ids=["speed", "battery", "T_f", "exit-out-of-reach", "sweep-angle", "null-group"],
+)
+def test_values_past_the_model_are_bad_input(tmp_path, args, words):
+    """Each of these crashed (a GEOS allocation, a math domain error, Hydra's bare
+    ValueError), ran for hours, or flew a mission that could never reach its exit."""
+    one_line_exit_2(run_in_process([*args, *KINEMATIC], tmp_path), *words)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_farthest_exit_the_battery_reaches_is_accepted():
+    """The refusal is the budget's straight-line reach, v x E_total / P_level: an exit just
+    inside it is accepted (the mission may still end short), one just past it is not."""
+    s = Scenario()
+    reach = s.vehicle.speed_m_s * s.budget_s
+    entry = s.entry
+    for k, ok in ((0.999, True), (1.001, False)):
+        exit_xy = (entry.x_m + k * reach, entry.y_m)
+        if ok:
+            dataclasses.replace(s, exit_xy=exit_xy)
+        else:
+            with pytest.raises(ParameterError, match=r"^mission.exit=.*within 5981 m"):
+                dataclasses.replace(s, exit_xy=exit_xy)
+
+
+@pytest.mark.parametrize("key", ["NO_FLY", "no-fly", "No Fly", "nofly"])
+def test_a_no_fly_property_in_another_spelling_is_a_zone(tmp_path, key):
+    """A GIS tool's upper-case or hyphenated ``no_fly`` marked nothing and the zone was
+    covered as field; it is now a zone, and the exact spelling wins where both are given."""
+    path = _square_file(tmp_path / "f.geojson", (0.0, 0.0), zones=[shapely.from_wkt(ZONE)])
+    doc = json.loads(path.read_text())
+    doc["features"][1]["properties"] = {key: True}
+    path.write_text(json.dumps(doc))
+    assert load_area(str(path)).no_fly.area == pytest.approx(200.0 * 200.0, rel=0.01)
+    doc["features"][1]["properties"] = {key: True, "no_fly": False}
+    path.write_text(json.dumps(doc))
+    assert load_area(str(path)).no_fly.is_empty
+
+
+def test_a_point_with_an_unknown_role_is_refused_and_one_without_is_left_out(tmp_path):
+    path = _square_file(tmp_path / "f.geojson", (0.0, 0.0))
+    doc = json.loads(path.read_text())
+    doc["features"][1]["properties"] = {"role": "start"}
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ParameterError, match=r"feature 1 is a Point with role 'start'"):
+        load_area(str(path))
+    doc["features"][1]["properties"] = {"name": "gate"}
+    path.write_text(json.dumps(doc))
+    assert load_area(str(path)).entry is None
+
+
+def test_a_geojson_written_with_a_byte_order_mark_is_read(tmp_path):
+    plain = _square_file(tmp_path / "plain.geojson", (0.0, 0.0))
+    marked = tmp_path / "marked.geojson"
+    marked.write_bytes(b"\xef\xbb\xbf" + plain.read_bytes())
+    assert load_area(str(marked)).region.equals(load_area(str(plain)).region)
+
+
+def test_a_folder_as_region_is_named_as_a_folder(tmp_path):
+    with pytest.raises(ParameterError, match=r"is a folder; allowed: a region file in it"):
+        load_area(str(tmp_path))
+
+
+def test_an_exit_within_the_capture_radius_of_the_entry_is_refused():
+    """A 0.1 s "mission" that covered the first footprint and reported reaching the exit."""
+    s = Scenario()
+    e = s.entry
+    with pytest.raises(ParameterError, match=r"within mission.capture_radius_m=50 m"):
+        dataclasses.replace(s, exit_xy=(e.x_m + 30.0, e.y_m + 30.0))
+    assert dataclasses.replace(s, exit_xy=(e.x_m, e.y_m + 51.0)).exit_xy[1] == e.y_m + 51.0
+
+
+def test_an_entry_inside_the_no_fly_margin_is_refused_for_every_planner(tmp_path):
+    """rhc flew 1.5 % of a field from an entry 292 m from a zone with a 300 m margin, where
+    the surveys refused; the entry's clearance is now checked before any planner runs."""
+    path = _square_file(tmp_path / "f.geojson", (0.0, 0.0), zones=[shapely.from_wkt(ZONE)])
+    for margin, ok in ((100.0, True), (150.0, False)):  # the zone's corner is 141 m away
+        args = [f"region={path}", f"mission.no_fly_margin_m={margin}"]
+        if ok:
+            compose_scenario(args)
+        else:
+            with pytest.raises(ParameterError, match=r"141.\d m from a no-fly zone, inside"):
+                compose_scenario(args)

@@ -76,7 +76,7 @@ def test_straight_only_flight_lasts_420_s_on_the_battery():
     scenario = Scenario(
         settings=scenario_with(turn_rates="discrete", discrete_set_rad_s=(0.0,)).settings,
         region_wkt=big,
-        exit_xy=(19000.0, 19000.0),
+        exit_xy=(10.0, 5000.0),  # in the battery's reach, off the diagonal flown
         entry=Pose(10.0, 10.0, math.radians(45)),
     )
     result = run_mission(scenario)

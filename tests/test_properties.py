@@ -33,6 +33,8 @@ def random_mission(seed: int) -> Scenario:
     ring = region.exterior
     entry = ring.interpolate(rng.random(), normalized=True)
     exit_ = ring.interpolate(rng.random(), normalized=True)
+    while exit_.distance(entry) <= 50.0:  # the capture radius: else it ends where it starts
+        exit_ = ring.interpolate(rng.random(), normalized=True)
     c = region.centroid
     heading = math.atan2(c.y - entry.y, c.x - entry.x)
     tau = float(rng.choice([2.0, 3.0, 4.0, 6.0]))

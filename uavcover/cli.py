@@ -498,6 +498,20 @@ def _abnormal_end(result: MissionResult, summary: dict) -> str:
     return f"{what}; files written; exit status {EXIT_ABNORMAL_END}"
 
 
+def _null_group(ex: BaseException, argv: list[str]) -> str | None:
+    """The one line for a config group set to null (``planner=null``), which Hydra rejects
+    with a bare ValueError naming no key, or None if ``ex`` is something else."""
+    if "Config group override must be a string or a list" not in str(ex):
+        return None
+    for arg in argv:
+        key, sep, value = arg.lstrip("+~").partition("=")
+        group = Path(CONF_DIR) / key
+        if sep and value.strip().lower() in ("null", "~") and group.is_dir():
+            options = ", ".join(sorted(p.stem for p in group.glob("*.yaml")))
+            return f"{key}={value.strip()}: a config group needs an option; allowed: {options}"
+    return None
+
+
 def _run_dir_failure(ex: BaseException) -> str | None:
     """The one line for Hydra failing to set up the run folder (create it, open its log, or
     save its config copies), or None if ``ex`` is something else. What Hydra made is removed."""
@@ -590,7 +604,7 @@ def main(argv: list[str] | None = None) -> None:
     ) as ex:
         _fail(_one_line(ex))
     except (OSError, ValueError) as ex:  # Hydra setting up the run folder
-        message = _run_dir_failure(ex)
+        message = _run_dir_failure(ex) or _null_group(ex, sys.argv[1:])
         if message is None:
             raise
         _fail(message)

@@ -53,7 +53,8 @@ class VehicleConf:
 
     Attributes
     ----------
-    speed_m_s : [m/s] constant airspeed v (Table 1's 14.2405, from 598,100 m^2 / (2 r 420 s)).
+    speed_m_s : [m/s] constant airspeed v (Table 1's 14.2405, from 598,100 m^2 / (2 r 420 s));
+        at most 100 (incompressible aerodynamics).
     n_max : [-] largest load factor in a sustained turn; sets eq. (3)'s turn-rate bound.
     oswald_e : [-] Oswald efficiency e of eq. (14)'s induced drag.
     mass_kg : [kg] mass m of the airframe (the polar's weight, the 6-DOF's mass).
@@ -145,7 +146,8 @@ class BatteryConf:
 
     Attributes
     ----------
-    capacity_mah : [mAh] electric charge of the battery.
+    capacity_mah : [mAh] electric charge of the battery; its level-flight endurance at most
+        24 h.
     voltage_v : [V] nominal voltage.
     motor_efficiency : [-] fraction of the battery's energy delivered as propulsive power.
     """
@@ -254,7 +256,7 @@ class ConstraintConf:
     ----------
     kind : [choice] energy (the battery, eqs. 10, 12) or time (T_f, eqs. 9, 11); the
         group's option.
-    duration_s : [s] T_f, the mission time of constraint=time.
+    duration_s : [s] T_f, the mission time of constraint=time; at most 86,400 (24 h).
     """
 
     kind: str = MISSING
@@ -287,7 +289,8 @@ class PlannerConf:
     ----------
     kind : [choice] rhc (the paper's), boustrophedon or spiral; the group's option.
     sweep_angle_deg : [deg] boustrophedon's lane direction, clockwise from north (0 =
-        north-south lanes, 90 = east-west); null = the direction covering most under the budget.
+        north-south lanes, 90 = east-west), within +-360; null = the direction covering most
+        under the budget.
     side_overlap_pct : [%] how much neighbouring lanes' (or rings') footprints overlap
         (sensor=disk; with sensor=camera, sensor.sidelap_pct sets it).
     min_lane_m : [m] a survey's lane pieces shorter than this are not flown.
@@ -534,6 +537,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         exit_xy,
         *sources,
         entry_tolerance_m=FILE_POINT_SNAP_M if sources[0] == FILE_ENTRY else None,
+        margin_m=_finite(m["no_fly_margin_m"], "mission.no_fly_margin_m"),
     )
     max_steps = m["max_steps"]
     if max_steps is not None:

@@ -54,13 +54,25 @@ Only ``power.law=airframe`` uses it.
 """
 
 
+MAX_SPEED_M_S = 100.0
+"""The fastest airspeed modelled [m/s]: the drag polar and the 6-DOF's aerodynamics are
+incompressible, which holds to about Mach 0.3 (~100 m/s at sea level); a small survey UAV
+flies 10-30 m/s."""
+
+MAX_BUDGET_S = 24.0 * 3600.0
+"""The longest mission budget modelled [s]: 24 h, beyond any battery-electric small UAV's
+endurance (the paper's flies 420 s). The flight is simulated step by step, so a budget of
+years would run for days rather than be refused."""
+
+
 @dataclass(frozen=True)
 class Vehicle:
     """The fixed-wing UAV: Table 1 plus the 1/10-scale Navion (airframe and its drag).
 
     Attributes
     ----------
-    speed_m_s : constant airspeed v [m/s], derived from 598,100 m^2 / (2 r * 420 s).
+    speed_m_s : constant airspeed v [m/s], derived from 598,100 m^2 / (2 r * 420 s); at most
+        ``MAX_SPEED_M_S``.
     n_max : maximum load factor in a sustained turn [-], Table 1.
     oswald_e : Oswald efficiency e [-], Table 1.
     mass_kg, wing_area_m2, span_m, cd0 : 1/10-scale Navion (Nelson, scaled); the drag polar
@@ -84,7 +96,12 @@ class Vehicle:
     propeller_efficiency: float = PROPELLER_EFFICIENCY
 
     def __post_init__(self) -> None:
-        _require(self.speed_m_s > 0, "vehicle.speed_m_s", "> 0 [m/s]", self.speed_m_s)
+        _require(
+            0 < self.speed_m_s <= MAX_SPEED_M_S,
+            "vehicle.speed_m_s",
+            f"in (0, {MAX_SPEED_M_S:g}] [m/s] (the incompressible aerodynamics modelled)",
+            self.speed_m_s,
+        )
         _require(self.n_max > 1, "vehicle.n_max", "> 1 (a sustained turn needs n > 1)", self.n_max)
         _require(0 < self.oswald_e <= 1, "vehicle.oswald_e", "in (0, 1]", self.oswald_e)
         for name in ("mass_kg", "wing_area_m2", "span_m", "cd0", "air_density_kg_m3"):
@@ -545,7 +562,7 @@ class Scenario:
                 self.max_steps >= 1, "mission.max_steps", ">= 1, or null (derived)", self.max_steps
             )
         self._check_budget()
-        self._check_wind()
+        self._check_reach()
         omax = self.vehicle.omega_max_rad_s
         s = self.settings
         r = s.rhc
@@ -630,9 +647,23 @@ class Scenario:
                 f"(constraint.duration_s={s.duration_s:g} s); allowed: <= {s.duration_s:g} [s]"
             )
         power, end = self.level_power_w, self.endurance_s
+        b = self.battery
+        if self.budget_s > MAX_BUDGET_S:
+            hours = MAX_BUDGET_S / 3600.0
+            if s.constraint == "time":
+                raise ParameterError(
+                    f"constraint.duration_s={s.duration_s:g}: longer than the {hours:g} h "
+                    f"modelled (with a battery that lasts {end / 3600.0:.3g} h); allowed: <= "
+                    f"{MAX_BUDGET_S:g} [s]"
+                )
+            most = b.capacity_mah * MAX_BUDGET_S / end
+            raise ParameterError(
+                f"battery.capacity_mah={b.capacity_mah:g}: lasts {end / 3600.0:.3g} h at the "
+                f"level power {power:.2f} W, longer than the {hours:g} h modelled; allowed: <= "
+                f"{most:.4g} [mAh] at battery.voltage_v={b.voltage_v:g}"
+            )
         if end >= step - 1e-9:
             return
-        b = self.battery
         if end < min(step, default_step) - 1e-9:
             per_mah = b.usable_energy_j / b.capacity_mah
             need = power * step / per_mah
@@ -661,19 +692,39 @@ class Scenario:
         wind-aware (``planner.wind_aware``), else none."""
         return self.wind.mean_ne_m_s if self.settings.wind_aware else (0.0, 0.0)
 
-    def _check_wind(self) -> None:
+    def _check_reach(self) -> None:
         """Before take-off: the mission cannot be flown in a mean wind as fast as the aircraft
         (it could never make headway upwind), nor when the budget cannot pay for the straight
-        flight from the entry to the exit at the ground speed the wind leaves along it."""
-        if self.wind.calm:
-            return
+        flight from the entry to the exit at the ground speed the wind leaves along it (in
+        calm air, at the airspeed: an exit farther than the battery flies is refused too), and
+        an exit within the capture radius of the entry ends the mission as it starts."""
         v, w = self.vehicle.speed_m_s, self.wind.speed_m_s
+        dx, dy = self.exit_xy[0] - self.entry.x_m, self.exit_xy[1] - self.entry.y_m
+        if math.hypot(dx, dy) <= self.capture_radius_m:
+            raise ParameterError(
+                f"mission.exit=({self.exit_xy[0]:.0f}, {self.exit_xy[1]:.0f}) m: "
+                f"{math.hypot(dx, dy):.0f} m from the entry, within mission.capture_radius_m="
+                f"{self.capture_radius_m:g} m, so the mission would end where it starts; "
+                f"allowed: an exit more than {self.capture_radius_m:g} m from the entry "
+                "(mission.exit.x_m and mission.exit.y_m, or the region file's exit Point), or "
+                "a smaller mission.capture_radius_m"
+            )
+        if self.wind.calm:
+            reach = v * self.budget_s
+            if math.hypot(dx, dy) > reach:
+                raise ParameterError(
+                    f"mission.exit=({self.exit_xy[0]:.0f}, {self.exit_xy[1]:.0f}) m: "
+                    f"{math.hypot(dx, dy):.0f} m from the entry, farther than the budget's "
+                    f"{self.budget_s:.0f} s fly at vehicle.speed_m_s={v:g} m/s; allowed: an exit "
+                    f"within {reach:.0f} m of the entry (mission.exit.x_m and mission.exit.y_m, "
+                    "or the region file's exit Point), or a larger battery.capacity_mah"
+                )
+            return
         if w >= v:
             raise ParameterError(
                 f"wind.speed_m_s={w:g}: the wind is as fast as the aircraft (vehicle.speed_m_s="
                 f"{v:g} m/s), which could not make headway against it; allowed: < {v:g} [m/s]"
             )
-        dx, dy = self.exit_xy[0] - self.entry.x_m, self.exit_xy[1] - self.entry.y_m
         wn, we = self.wind.mean_ne_m_s
         across = (-wn * dy + we * dx) / max(math.hypot(dx, dy), 1e-9)
         along = (wn * dx + we * dy) / max(math.hypot(dx, dy), 1e-9)

@@ -21,10 +21,11 @@ Conventions, as for GeoJSON (:mod:`uavcover.regions`):
   the mission's entry and exit. A Shapefile holds one geometry type, so its points go in a
   second shapefile zipped with the first;
 - in KML, where attributes are ``<ExtendedData><Data name="no_fly"><value>yes</value>
-  </Data></ExtendedData>``, a Placemark may instead be *named* for its part: a name that
-  starts with ``no-fly``, ``no fly``, ``no_fly`` or ``nofly`` (any case: ``No-fly: barn``)
-  marks a no-fly zone, and a Point named ``entry`` or ``exit`` is that point. An explicit
-  ``no_fly`` or ``role`` attribute wins over the name.
+  </Data></ExtendedData>``, a Placemark may instead be *named* for its part: a name with
+  the word ``no-fly``, ``no fly``, ``no_fly`` or ``nofly`` (any case: ``No-fly: barn``,
+  ``Barn (no fly)``) marks a no-fly zone, and a Point named ``entry`` or ``exit`` is that
+  point. An explicit ``no_fly`` or ``role`` attribute (in any spelling ``regions`` reads)
+  wins over the name.
 """
 
 from __future__ import annotations
@@ -44,9 +45,26 @@ OGR_SUFFIXES = (*KML_SUFFIXES, ".shp", ".zip", ".gpkg")
 """The file endings read through GDAL (``.zip``: a zipped Shapefile)."""
 FORMATS = "KML (.kml, .kmz), Shapefile (.shp, or zipped .zip), GeoPackage (.gpkg)"
 
-NO_FLY_NAME = re.compile(r"^\s*no[-_ ]?fly\b", re.IGNORECASE)
+NO_FLY_NAME = re.compile(r"\bno[-_ ]?fly\b", re.IGNORECASE)
 """A KML Placemark name marking a no-fly zone: ``no-fly``, ``no fly``, ``no_fly`` or
-``nofly`` at its start, any case."""
+``nofly`` as a word anywhere in it, any case (``No-fly: barn``, ``Barn (no fly)``)."""
+FILE_PROPERTIES = ("no_fly", "role", "heading_deg")
+"""The properties a region file's features are read for (module docstring)."""
+
+
+def canonical_properties(props: dict) -> dict:
+    """``props`` with ``FILE_PROPERTIES`` also under their own names when a file spells them
+    in another case or with ``-`` or spaces (``NO_FLY``, ``no-fly``, ``nofly``); a name
+    already spelt exactly keeps its value."""
+    out = dict(props)
+    for key, value in props.items():
+        name = re.sub(r"[\s\-]+", "_", str(key).strip().lower())
+        name = {"nofly": "no_fly", "heading_de": "heading_deg"}.get(name, name)
+        if name in FILE_PROPERTIES and name not in props:
+            out.setdefault(name, value)
+    return out
+
+
 SHAPEFILE_ALIASES = {"heading_de": "heading_deg"}
 """Attribute names a Shapefile truncates to 10 characters, and what they stand for."""
 
@@ -118,9 +136,14 @@ def _layer_crs(crs: str | None, where: str, layer: str, layers: int) -> str:
     """The layer's CRS as a string ``LocalFrame`` takes; ``ParameterError`` without one."""
     if not crs:
         of = f" (layer {layer!r})" if layers > 1 else ""
+        shp = (
+            " (a Shapefile needs its .prj)"
+            if where.lower().rstrip("'").endswith((".shp", ".zip"))
+            else ""
+        )
         raise ParameterError(
-            f"{where}: the file names no coordinate reference system{of} (a Shapefile needs "
-            "its .prj); allowed: a file with a CRS (KML is always WGS84 lon/lat)"
+            f"{where}: the file names no coordinate reference system{of}{shp}; allowed: a "
+            "file with a CRS (KML is always WGS84 lon/lat)"
         )
     from pyproj import CRS
 
@@ -166,7 +189,8 @@ def _attributes(names: list[str], values: list, kml: bool) -> dict:
             pass  # left as text: the reader names it as not a number
     if kml:
         label = str(props.get("Name") or props.get("name") or "").strip()
-        if "no_fly" not in props and NO_FLY_NAME.match(label):
+        props = canonical_properties(props)
+        if "no_fly" not in props and NO_FLY_NAME.search(label):
             props["no_fly"] = True
         if "role" not in props and label.lower() in ("entry", "exit"):
             props["role"] = label.lower()

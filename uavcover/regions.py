@@ -11,7 +11,12 @@ projected back. In the file:
 - a feature with the property ``"no_fly": true`` is a no-fly zone: it is taken out of the
   area to cover, and no planner may enter it;
 - optional Point features with ``"role": "entry"`` (and ``"heading_deg"``, clockwise from
-  north) or ``"role": "exit"`` give the mission's entry and exit.
+  north) or ``"role": "exit"`` give the mission's entry and exit; a Point without a role is
+  left out, one with any other role is refused.
+
+Those three property names are read in any case and with ``-`` or a space for ``_``
+(``NO_FLY``, ``no-fly``, ``Heading deg``; ``nofly`` too), as GIS tools spell them; the exact
+name wins where a feature has both.
 
 A legacy GeoJSON ``"crs"`` member (``{"type": "name", "properties": {"name": "EPSG:32633"}}``)
 is honoured for projected files; projected coordinates without one are refused. The other
@@ -24,6 +29,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -158,6 +164,11 @@ def load_area(text: str, no_fly_wkt: str = "", field: str = "region") -> Area:
             f"{field}={given!r} is a region file, which carries its own (a feature marked "
             '"no_fly": true); allowed: no_fly unset with a region file'
         )
+    if os.path.isdir(text):
+        raise ParameterError(
+            f"{field}={given!r}: is a folder; allowed: a region file in it (GeoJSON, "
+            f"{FORMATS}), a name, or a WKT polygon in metres"
+        )
     if is_geojson_path(text):
         return load_geojson(Path(text), field)
     if is_ogr_path(text):
@@ -196,7 +207,7 @@ def load_geojson(path: Path, field: str = "region") -> Area:
     if not path.is_file():
         raise ParameterError(f"{field}={str(path)!r}: no such file")
     try:
-        doc = json.loads(path.read_text())
+        doc = json.loads(path.read_text(encoding="utf-8-sig"))
     except (OSError, UnicodeDecodeError, ValueError) as ex:
         raise ParameterError(f"{field}={str(path)!r}: not valid JSON ({ex})") from None
     features = []
@@ -240,11 +251,19 @@ def area_from_features(features, crs, path: Path, field: str = "region") -> Area
     that is neither a polygon nor an entry/exit Point, a file with nothing to cover, or an
     invalid polygon.
     """
+    from .region_files import canonical_properties
+
     areas, zones, points = [], [], {}
-    for label, geom, props in features:
+    for label, geom, attributes in features:
+        props = canonical_properties(attributes)
         if geom.geom_type == "Point":
-            role = str(props.get("role", "")).lower()
-            if role in ("entry", "exit"):
+            role = str(props.get("role", "")).strip().lower()
+            if role not in ("", "entry", "exit"):
+                raise ParameterError(
+                    f"{field}={str(path)!r}: {label} is a Point with role {props['role']!r}; "
+                    "allowed: role entry or exit (or none: the Point is left out)"
+                )
+            if role:
                 if role in points:
                     raise ParameterError(
                         f"{field}={str(path)!r}: {label} is a second Point with role {role}; "
@@ -337,12 +356,16 @@ def check_entry_exit(
     entry_src: tuple[str, str] = ("mission.entry", ""),
     exit_src: tuple[str, str] = ("mission.exit", ""),
     entry_tolerance_m: float | None = None,
+    margin_m: float = 0.0,
 ) -> None:
     """The entry must lie in the region (within ``entry_tolerance_m`` of it, by default
     ``boundary_tolerance_m``; a region file's entry was moved onto the boundary from up to
-    ``FILE_POINT_SNAP_M`` out), neither entry nor exit in a no-fly zone, and the zones must not
-    enclose either (``check_joined``); ``ParameterError`` naming where the point came from
-    (``src`` = (label, hint): the config key, the file's Point, or the default corner rule)."""
+    ``FILE_POINT_SNAP_M`` out), neither entry nor exit in a no-fly zone, the zones must not
+    enclose either (``check_joined``), and the entry must keep ``margin_m`` (the margin every
+    planned path keeps off the zones) from them, since the path starts there (the exit need
+    not: the mission ends anywhere within the capture radius); ``ParameterError`` naming where
+    the point came from (``src`` = (label, hint): the config key, the file's Point, or the
+    default corner rule)."""
     for (label, hint), (x, y) in ((entry_src, entry_xy), (exit_src, exit_xy)):
         if not no_fly.is_empty and shapely.intersects_xy(no_fly, x, y):
             zone = _part_at(no_fly, x, y)
@@ -354,6 +377,15 @@ def check_entry_exit(
         check_joined(no_fly, entry_xy, exit_xy, entry_src, exit_src)
     x, y = entry_xy
     label, hint = entry_src
+    if margin_m > 0.0 and not no_fly.is_empty:
+        near = float(shapely.distance(no_fly, shapely.Point(x, y)))
+        if near < margin_m:
+            raise ParameterError(
+                f"{label}=({x:g}, {y:g}): {near:.1f} m from a no-fly zone, inside "
+                f"mission.no_fly_margin_m={margin_m:g} m, which every path keeps off the zones; "
+                f"allowed: an entry at least {margin_m:g} m from them{hint}, or a smaller "
+                "mission.no_fly_margin_m"
+            )
     if shapely.intersects_xy(region, x, y):
         return
     gap = float(shapely.distance(region, shapely.Point(x, y)))

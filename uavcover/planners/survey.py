@@ -71,6 +71,11 @@ class SurveySettings:
             )
         if not self.min_lane_m >= 0:
             raise ParameterError(f"planner.min_lane_m={self.min_lane_m!r}: must be >= 0 [m]")
+        if self.sweep_angle_deg is not None and not abs(self.sweep_angle_deg) <= 360:
+            raise ParameterError(
+                f"planner.sweep_angle_deg={self.sweep_angle_deg!r}: must be in [-360, 360] "
+                "[deg], or null (chosen by the coverage it yields)"
+            )
 
     @property
     def step_s(self) -> float:
