@@ -25,10 +25,10 @@ $(BENCH_STAMP): $(STAMP)
 venv: $(STAMP) ## Create and fill .venv from pyproject.toml
 
 test: $(STAMP) ## Run the test suite (not the slow tests) on both cores
-	$(BIN)/python -m pytest -n 2 -q
+	$(BIN)/python -m pytest -n 2 --dist worksteal -q
 
 test-all: $(STAMP) ## Run every test, the slow ones too
-	$(BIN)/python -m pytest -n 2 -q -m ''
+	$(BIN)/python -m pytest -n 2 --dist worksteal -q -m ''
 
 bench: $(BENCH_STAMP) ## Measure speed: one JSON line per figure
 	$(BIN)/python experiments/bench_planner.py
