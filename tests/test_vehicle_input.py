@@ -45,8 +45,9 @@ def test_an_untrimmable_mass_names_vehicle_mass_kg():
 
 @pytest.mark.parametrize(
     "speed",
-    ["30", pytest.param("5", marks=pytest.mark.slow), pytest.param("200", marks=pytest.mark.slow)],
-)  # each ~8 s (a bisection over the trim envelope); the fast run keeps one side of the range
+    ["30", pytest.param("5", marks=pytest.mark.slow), pytest.param("90", marks=pytest.mark.slow)],
+)  # each ~8 s (a bisection over the trim envelope); the fast run keeps one side of the range;
+# above 100 m/s the airspeed is refused before trim (tests/test_bad_input.py)
 def test_untrimmable_speed_exits_2_in_one_line_with_the_range(tmp_path, speed):
     proc = run_in_process([f"vehicle.speed_m_s={speed}", "hydra.run.dir=run"], tmp_path)
     assert proc.returncode == 2, proc.stderr
