@@ -674,7 +674,9 @@ def fields_section(frame: pd.DataFrame) -> list[str]:
         f"{each('energy_budget_j', '{:,.1f}')} J), the {each('constraint')} constraint, "
         f"{each('power')} power and the +-{each('omega_bound_rad_s', '{:.4f}')} rad/s bound, "
         f"rhc at tau = {each('tau_s', '{:g}', frame['planner'] == 'rhc')} s with the "
-        f"{each('exit_reserve', '{}', frame['planner'] == 'rhc')} exit reserve. "
+        f"{each('exit_reserve', '{}', frame['planner'] == 'rhc')} exit reserve (with it, in "
+        "calm air, rhc plans the last few steps of its budget as the surveys' remnant visits "
+        "on its way home: docs/reproduction.md, reading 6). "
         "A field's upper bound is the most any path the battery can fly could "
         "cover: min(100, 100 (2 r D + pi r^2) / A), with r the camera radius, A the area to "
         "cover and D the level-flight distance of the budget (E_total / P_level * v = "
@@ -1142,8 +1144,10 @@ def reserve_section(frame: pd.DataFrame) -> list[str]:
     out += [
         "Eqs. (9)-(12) reserve the budget of a *direct path* to the exit; a vehicle heading "
         "away must first turn, so the straight-line reserve runs short. The Dubins reserve "
-        "(`exit_reserve=dubins`: the shortest turn-then-straight path at the rate bound) is "
-        "flown here with Fig. 14's energy formulation on the 6-DOF.",
+        "(`exit_reserve=dubins`: the shortest turn-then-straight path at the rate bound; "
+        "with it, in calm air, rhc also plans the last few steps of its budget as remnant "
+        "visits on its way home, docs/reproduction.md reading 6) is flown here with Fig. 14's "
+        "energy formulation on the 6-DOF.",
         "",
         table(
             frame,

@@ -26,7 +26,14 @@ from ..wind import ground_speed, ground_turn_radius_m
 from .base import Decision, PlannerSpec
 from .follower import steer
 from .homeward import WayHome, round_corners, way_home
-from .survey import SAMPLE_M, RefPath, headings, polyline_omega
+from .survey import (
+    REMNANT_MIN_FRACTION,
+    SAMPLE_M,
+    PatternBuilder,
+    RefPath,
+    headings,
+    polyline_omega,
+)
 
 NO_FLY_TOUCH_M = 1e-3
 """Intrusion counted for a path that touches the keep-out without running inside it (its
@@ -44,6 +51,17 @@ price."""
 HOME_FIRST_LEGS = 12
 """First legs (the shortest routes' in sight) ``lay_out_home`` tries for a way home that keeps
 out of the keep-out when the one the reserve priced does not."""
+
+END_GAME_STEPS = 8
+"""With ``exit_reserve=dubins`` in calm air, once a step would leave less than this many
+steps at the rate bound beyond the reserve, the rest of the budget is planned at once: the
+survey planners' remnant visits from here, then their leg home (``spend_spare``). One step
+out and the turn back cost 3-4 steps, so one step's horizon sees no use for what is spare
+and flies it home unspent: 5.9 % of the budget (4.7 kJ) at 95.2 % covered on
+de_oilseed_strip, its last ten steps nearly straight to the exit from 802 m. Measured on
+the field benchmark (6-DOF) at 2, 4 and 8 steps: the most battery left by a run under 99 %
+covered 7.5, 4.7 and 2.9 %, the mean coverage 75.7, 75.5 and 75.9 % (73.9 % without);
+8 is chosen for the battery it leaves."""
 
 OVERHEAD_AFTER = 0.1
 """In a wind, rhc scales its reserve by the measured overhead once this fraction of the
@@ -111,6 +129,7 @@ class RecedingHorizonPlanner:
         self._drawn_j = 0.0  # energy drawn over the steps so far [J]
         self._predicted_j = 0.0  # what the chosen candidates predicted for them [J]
         self._last: tuple[float, float] | None = None  # (energy at the decision, predicted)
+        self._visits: PatternBuilder | None = None  # ``spend_spare``'s, built on first use
 
     def reference_xy(self) -> None:
         """No path laid out in advance (the path home is laid out only when it turns home):
@@ -316,6 +335,11 @@ class RecedingHorizonPlanner:
         once the path home is laid out (``exit_reserve=dubins``), the follower's command."""
         if self.path_home is not None:
             return self.follow_home(state, energy_j)
+        if self.dubins_reserve and not self.homing and self.nothing_left():
+            home = self.lay_out_home(state)  # nothing a step could still see: home now
+            if home is not None:
+                self.homing, self.path_home, self.step_s = True, home, HOMING_GUIDANCE_S
+                return self.follow_home(state, energy_j, 0)
         if self.measures_overhead:
             self._measure(energy_j)
         window = self.coverage.window(state.x_m, state.y_m, self.reach_m)
@@ -365,12 +389,20 @@ class RecedingHorizonPlanner:
         cost, outcome, (x, y, psi) = memo[float(best)]
         s = 0.0 if outcome.arrival else priority(outcome.remaining, outcome.reserve)
         self.homing = self.homing or s == 0.0  # S of eqs. (9)-(10), boundary aside
+        if self.dubins_reserve and not self.homing and self.end_game(outcome):
+            self.path_home = self.spend_spare(state, energy_j, time_s, None)
+            if self.path_home is not None:  # the rest of the budget planned to the exit
+                self.homing = True
+                self.step_s = HOMING_GUIDANCE_S
+                return self.follow_home(state, energy_j, len(memo))
         if self.homing and self.dubins_reserve and not outcome.arrival:
             # turn home along the path the reserve priced at the last step's end, here; where
             # every such path runs into the keep-out, the step's own candidate (checked
-            # against the zones like every other), and the path tried again after it
-            self.path_home = self.lay_out_home(state)
-            if self.path_home is not None:
+            # against the zones like every other), and the path tried again after it; the
+            # path first spends what the budget still has spare
+            home = self.lay_out_home(state)
+            if home is not None:
+                self.path_home = self.spend_spare(state, energy_j, time_s, home)
                 self.step_s = HOMING_GUIDANCE_S
                 return self.follow_home(state, energy_j, len(memo))
         return Decision(float(best), cost, s, len(memo), outcome, x, y, psi, homing=s == 0.0)
@@ -453,6 +485,51 @@ class RecedingHorizonPlanner:
         psi = headings(x, y)
         return RefPath(x, y, psi, polyline_omega(x, y, psi, self.speed), 0, 0)
 
+    def nothing_left(self) -> bool:
+        """Whether what is uncovered is less than the smallest piece the surveys' remnant
+        visits fly to (``survey.REMNANT_MIN_FRACTION`` of the region): rhc then goes home
+        rather than circle a covered field until its budget sends it there."""
+        c = self.coverage
+        return c.uncovered_area_m2 < REMNANT_MIN_FRACTION * c.region_area_m2
+
+    def end_game(self, outcome: Outcome) -> bool:
+        """Whether the chosen step leaves less beyond the reserve than ``END_GAME_STEPS``
+        steps at the rate bound cost (energy or time): from here the horizon of one step
+        cannot use what is spare, and ``spend_spare`` plans the rest of the budget."""
+        if outcome.arrival or outcome.remaining <= outcome.reserve:
+            return False
+        step = self.tau * (self.turn_w if self.scenario.settings.constraint == "energy" else 1.0)
+        return outcome.remaining - outcome.reserve < END_GAME_STEPS * step
+
+    def spend_spare(
+        self, state: Pose, energy_j: float, time_s: float, home: RefPath | None
+    ) -> RefPath | None:
+        """The way home from ``state``, bent through what is still uncovered while the budget
+        pays for it: the survey planners' remnant visits (``PatternBuilder.visit_remnants``,
+        the last re-plan's, a part visit included), then their leg home, if they see any of
+        it; else ``home`` (None if there is none yet). In calm air only (in a wind the way
+        home is flown as laid out, its reserve there for the gusts), and where rhc turns at
+        the rate bound the visits are laid out for (not a discrete set short of it)."""
+        if not self.scenario.wind.calm or self.turn_rate < self.bound:
+            return home
+        if self._visits is None:
+            self._visits = PatternBuilder(
+                self.scenario, self.coverage.region, self.airspace, self.footprint
+            )
+        builder = self._visits
+        budget = builder.budget
+        spent = self.scenario.battery.usable_energy_j - energy_j if budget.energy else time_s
+        pose = (state.x_m, state.y_m, state.psi_rad)
+        uncovered = self.coverage.uncovered
+        with budget.flown_to(spent, self.overhead):
+            parts, end = builder.visit_remnants([], pose, spent, uncovered, last=True)
+            if not parts:
+                return home
+            path = builder.finish(parts, end, 0, remnants=False)
+        if not path.exit_start or not self.airspace.clear(path.x, path.y):
+            return home
+        return path
+
     def _home_xy(self, pose, first, rest, routes, path) -> tuple[np.ndarray, np.ndarray]:
         """The samples of the way home from ``pose``: ``path`` to the route's first node
         ``first`` (None: straight ahead two turn radii, then the turn to face it), then the
@@ -504,7 +581,10 @@ class RecedingHorizonPlanner:
         end = (float(x[-1]), float(y[-1]))
         d_exit = math.hypot(end[0] - self.exit_xy[0], end[1] - self.exit_xy[1])
         outcome = Outcome(0.0, end, energy_j, 0.0, d_exit, 0.0)
-        return Decision(omega, 0.0, 0.0, evaluations, outcome, x, y, psi, homing=True)
+        # the mission ends in the capture circle once on the leg home: a path that spends
+        # what is spare (``spend_spare``) may pass the exit on its way to a visit first
+        homing = self._i >= p.exit_start
+        return Decision(omega, 0.0, 0.0, evaluations, outcome, x, y, psi, homing=homing)
 
     def missed(self, memo: dict, best: float) -> bool:
         """Whether the continuous optimiser's rate ``best`` may be a local minimum, so that
