@@ -546,12 +546,17 @@ def test_an_entry_heading_into_a_zone_close_ahead_is_blamed_on_its_heading(tmp_p
         (["mission.exit.x_m=5000", "mission.exit.y_m=5000"], ["mission.exit=(5000, 5000)"]),
         (["planner=boustrophedon", "planner.sweep_angle_deg=1e308"], ["[-360, 360]"]),
         (["planner=null"], ["planner=null", "allowed: boustrophedon, rhc, spiral"]),
+        (
+            ["planner=spiral", "planner.guidance_s=100"],
+            ["planner.guidance_s=100", "look-ahead (28 m", "allowed: (0, 1.9] [s]"],
+        ),
     ],
-    ids=["speed", "battery", "T_f", "exit-out-of-reach", "sweep-angle", "null-group"],
+    ids=["speed", "battery", "T_f", "exit-out-of-reach", "sweep-angle", "null-group", "guidance"],
 )
 def test_values_past_the_model_are_bad_input(tmp_path, args, words):
     """Each of these crashed (a GEOS allocation, a math domain error, Hydra's bare
-    ValueError), ran for hours, or flew a mission that could never reach its exit."""
+    ValueError), ran for hours, or flew a mission that could never reach its exit (a
+    guidance step of 100 s flew 20 % and ended 1,345 m from it)."""
     one_line_exit_2(run_in_process([*args, *KINEMATIC], tmp_path), *words)
     assert list(tmp_path.iterdir()) == []
 
@@ -629,3 +634,22 @@ def test_an_entry_inside_the_no_fly_margin_is_refused_for_every_planner(tmp_path
         else:
             with pytest.raises(ParameterError, match=r"141.\d m from a no-fly zone, inside"):
                 compose_scenario(args)
+
+
+@pytest.mark.parametrize(
+    "planner, warned",
+    [
+        ("rhc", ["planner.sweep_angle_deg=30.0", "planner.min_lane_m=80.0"]),
+        ("spiral", ["planner.sweep_angle_deg=30.0"]),
+        ("boustrophedon", []),
+    ],
+)
+def test_a_planner_key_the_planner_does_not_read_is_named(tmp_path, planner, warned):
+    """rhc reads none of the ``planner`` group's survey keys and the spiral no lane
+    direction: a key set for them changed nothing, without a word."""
+    args = [f"planner={planner}", "planner.sweep_angle_deg=30", "planner.min_lane_m=80"]
+    run = run_in_process([*args, *KINEMATIC], tmp_path)
+    assert run.returncode == 0, run.stderr
+    lines = [ln for ln in run.stderr.splitlines() if "has no effect" in ln]
+    assert [ln.split()[2] for ln in lines] == warned
+    assert all(ln.endswith(f"planner={planner} does not read it") for ln in lines)

@@ -36,6 +36,7 @@ from .config import (
     build_scenario,
     register_configs,
     sim_settings,
+    unread_planner_keys,
 )
 from .params import ParameterError
 from .result import NORMAL_ENDS, MissionResult, write_csv
@@ -453,6 +454,10 @@ def _app(cfg: DictConfig) -> dict:
     except ParameterError as ex:
         _remove_run_dir(out_dir)
         _fail(str(ex))  # SystemExit passes Hydra's job runner, which would log a traceback
+    for key in unread_planner_keys(cfg):  # e.g. a lane direction given to rhc
+        sys.stderr.write(
+            f"uavcover: warning: {key} has no effect: planner={cfg.planner.kind} does not read it\n"
+        )
     log.info(
         "coverage %.1f %%, exit distance %.1f m, %s, %d steps, %.2f s wall -> %s",
         summary["coverage_pct"],

@@ -294,7 +294,8 @@ class PlannerConf:
     side_overlap_pct : [%] how much neighbouring lanes' (or rings') footprints overlap
         (sensor=disk; with sensor=camera, sensor.sidelap_pct sets it).
     min_lane_m : [m] a survey's lane pieces shorter than this are not flown.
-    guidance_s : [s] a survey's step: how often its follower updates the turn command.
+    guidance_s : [s] a survey's step: how often its follower updates the turn command, at
+        most the time it takes to fly 1.5 turn radii.
     energy_margin : [-] fraction of the battery a survey keeps in reserve for tracking
         (0.02 = 2 %).
     remnants : [-] after the pattern, a survey spends what its budget holds beyond the way
@@ -501,7 +502,7 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
         flat_cost=_finite(cost["flat_cost"], "cost.flat_cost"),
     )
     kind = c["planner"]["kind"]
-    node = {k: v for k, v in c["planner"].items() if k not in ("kind", "wind_aware")}
+    node = _planner_node(c["planner"])
     settings = PlannerSettings(
         dt_s=_finite(c["dt_s"], "dt_s"),
         range_bound_rad_s=None if bound is None else _finite(bound, "turn_rates.bound_rad_s"),
@@ -572,6 +573,33 @@ def build_scenario(cfg: DictConfig | UavcoverConf) -> Scenario:
 
 
 CAMERA_KEYS = tuple(f.name for f in fields(Camera) if f.name != "altitude_m")
+
+
+PLANNER_SHARED_KEYS = ("kind", "wind_aware")
+"""Keys of the ``planner`` group every planner reads; the rest are a planner's own settings."""
+
+
+def _planner_node(planner) -> dict:
+    """The ``planner`` group's keys that are the planner's own settings."""
+    return {k: v for k, v in planner.items() if k not in PLANNER_SHARED_KEYS}
+
+
+def unread_planner_keys(cfg: DictConfig) -> list[str]:
+    """``planner.<key>=<value>`` for each key of the ``planner`` group set away from its
+    default that the chosen planner does not read (``PlannerSpec.unread``; every one for
+    rhc, whose keys are the top-level ones): the command warns of them, since a lane
+    direction given to rhc or the spiral changes nothing."""
+    c = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else cfg
+    kind = c["planner"]["kind"]
+    spec = registry.get(kind)
+    node = _planner_node(c["planner"])
+    unread = node if spec.settings is None else {k: node[k] for k in spec.unread if k in node}
+    defaults = {f.name: f.default for f in fields(PlannerConf)}
+    return [
+        f"planner.{k}={'null' if v is None else v}"
+        for k, v in unread.items()
+        if k in defaults and v != defaults[k]
+    ]
 
 
 def _sensor(node: dict, altitude_m) -> Sensor | Camera:

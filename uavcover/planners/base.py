@@ -87,12 +87,17 @@ class PlannerSpec:
         keys (``ParameterError`` on bad values) and ``STEP_KEY`` / ``step_s`` for the step
         (``params.StepSettings``); None for a planner with none (it steps every tau).
     label : the planner's part of the mission plot's title, from the summary.
+    unread : keys of ``settings`` the planner does not read (a pattern that shares its
+        settings with another); with no ``settings``, every key of the ``planner`` group
+        but ``kind`` and ``wind_aware`` is unread. The command warns of one set away from
+        its default (``config.unread_planner_keys``).
     """
 
     name: str
     build: Callable[[Scenario, CoverageMap, TurnModel | None], StepPlanner]
     settings: Any = None
     label: Callable[[dict], str] = _name_only
+    unread: tuple[str, ...] = ()
 
 
 __all__ = ["Decision", "PlannerSpec", "StepPlanner"]

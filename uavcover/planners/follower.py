@@ -99,6 +99,11 @@ def track_rate(
     return w_path - 2 * zeta * wn * e_psi - wn**2 / speed * e_y
 
 
+LOOKAHEAD_TURN_RADII = 1.5
+"""How far ahead on the path, in turn radii at the rate bound, the follower looks when it
+decides when to leave the last leg for the next re-plan; ``planner.guidance_s`` may hold a
+command at most as long as flying that far takes."""
+
 TRIM_CHECK_FRACTION = 0.3
 """``SurveyPlanner._trim_to_budget`` checks the rest of the path against the budget once the
 rest costs less than this fraction of it (by then the overhead estimate has settled)."""
@@ -137,6 +142,15 @@ class SurveyPlanner:
         builder = PatternBuilder(
             scenario, coverage.region, airspace, coverage.footprint, own.energy_margin, own.remnants
         )
+        self.lookahead_m = LOOKAHEAD_TURN_RADII * builder.radius_m
+        longest = self.lookahead_m / self.speed
+        if self.step_s > longest:  # a command held longer flies past the point it aims at
+            raise ParameterError(
+                f"planner.guidance_s={self.step_s:g}: longer than the {longest:.1f} s the "
+                f"aircraft takes to fly the follower's look-ahead ({self.lookahead_m:.0f} m, "
+                f"{LOOKAHEAD_TURN_RADII:g} turn radii at the rate bound); allowed: (0, "
+                f"{longest:.1f}] [s]"
+            )
         turn_room = builder.radius_m if self.TURN_ROOM else 0.0
         area = allowed_area(coverage.region, airspace, turn_room, self.FILL_FRACTION)
         if area.is_empty:
@@ -154,7 +168,6 @@ class SurveyPlanner:
         # in a wind (wind-aware) the overhead keeps moving with the gusts: trim again as
         # often as the rest stops fitting
         self._retrims = scenario.plans_in_wind
-        self.lookahead_m = 1.5 * builder.radius_m
         self._s = self.path.s
         self._i = 0
         self._price()

@@ -103,6 +103,6 @@ class SpiralPlanner(SurveyPlanner):
         return rings + core_legs(area, rings, r, spacing, self.settings.min_lane_m)
 
 
-PLANNER = PlannerSpec("spiral", SpiralPlanner, SurveySettings)
+PLANNER = PlannerSpec("spiral", SpiralPlanner, SurveySettings, unread=("sweep_angle_deg",))
 
 __all__ = ["SpiralPlanner", "spiral_legs"]
