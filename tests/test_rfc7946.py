@@ -87,3 +87,43 @@ def check_geojson(name: str, run: dict) -> str:
 def test_the_default_missions_geojson_is_a_third_of_its_old_size(exports):
     # 771 255 bytes with 15-17 digits and one number a line; 269 515 with 7 decimals, compact
     assert (exports["default"]["dir"] / "mission.geojson").stat().st_size < 300_000
+
+
+def test_a_mission_across_the_antimeridian_is_cut_there(tmp_path):
+    """RFC 7946 sec. 3.1.9: the field, its path and its coverage each cut in two at +-180,
+    no part crossing it; before, a ring with vertices at 179.997 and -179.997 was drawn
+    round the globe. The parts keep the field's area."""
+    from conftest import run_in_process
+    from pyproj import Geod
+
+    ring = [[179.995, -16.0], [-179.995, -16.0], [-179.995, -15.99], [179.995, -15.99]]
+    field = {"type": "Polygon", "coordinates": [[*ring, ring[0]]]}
+    doc = {
+        "type": "FeatureCollection",
+        "features": [{"type": "Feature", "properties": {}, "geometry": field}],
+    }
+    (tmp_path / "fiji.geojson").write_text(json.dumps(doc))
+    args = ["region=fiji.geojson", "planner=boustrophedon", "sim=kinematic", "hydra.run.dir=out"]
+    run = run_in_process(args, tmp_path)
+    assert run.returncode == 0, run.stderr
+    out = json.loads((tmp_path / "out" / "mission.geojson").read_text())
+    assert winding_errors(out) == []
+    geod = Geod(ellps="WGS84")
+    roles = {}
+    for feature in out["features"]:
+        geom = shape(feature["geometry"])
+        assert geom.is_valid, explain_validity(geom)
+        roles[feature["properties"]["role"]] = geom
+        for part in getattr(geom, "geoms", [geom]):
+            lon = (
+                [x for x, _ in part.exterior.coords] if part.geom_type == "Polygon" else part.xy[0]
+            )
+            assert max(lon) - min(lon) < 1.0  # each part on its own side
+    region = roles["region"]
+    assert region.geom_type == "MultiPolygon" and len(region.geoms) == 2
+    assert {round(p.bounds[0]) for p in region.geoms} == {180, -180}
+    shifted = [[x % 360.0, y] for x, y in ring]
+    whole = abs(geod.polygon_area_perimeter(*zip(*shifted, strict=True))[0])
+    parts = sum(abs(geod.geometry_area_perimeter(p)[0]) for p in region.geoms)
+    assert parts == pytest.approx(whole, rel=1e-4)
+    assert roles["flown_path"].geom_type == "MultiLineString"  # the lanes cross it

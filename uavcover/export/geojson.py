@@ -1,7 +1,8 @@
 """mission.geojson: an RFC 7946 FeatureCollection in WGS84 lon/lat.
 
 RFC 7946 sec. 3.1.6 and 11.2: outer rings counter-clockwise and holes clockwise, valid
-polygons, and no more precision than needed: 7 decimals (about 1 cm). Every feature
+polygons, and no more precision than needed: 7 decimals (about 1 cm); sec. 3.1.9: a
+geometry across the antimeridian is cut in two there. Every feature
 carries the mission's ``planner``, ``sim``, ``altitude_m``, ``speed_m_s``,
 ``coverage_pct`` and ``duration_s``, and its own ``role``.
 """
@@ -40,6 +41,32 @@ def rfc7946(geom: BaseGeometry) -> BaseGeometry:
     return shapely.set_precision(geom, GRID_DEG)
 
 
+def cut_at_antimeridian(geom: BaseGeometry) -> BaseGeometry:
+    """A lon/lat geometry that crosses the antimeridian cut in two there, each part on its
+    own side (RFC 7946 sec. 3.1.9): a field's local frame spans a few km, so longitudes
+    more than 180 deg apart are one geometry wrapped at +-180 (179.997 and -179.997), which
+    GeoJSON readers draw the long way round the globe. Others are returned as they are."""
+    lon = shapely.get_coordinates(geom)[:, 0]
+    if lon.size == 0 or float(lon.max() - lon.min()) <= 180.0:
+        return geom
+
+    def unwrap(c):  # onto 0..360, continuous across the antimeridian
+        return np.column_stack([np.where(c[:, 0] < 0.0, c[:, 0] + 360.0, c[:, 0]), c[:, 1]])
+
+    whole = shapely.transform(geom, unwrap)
+    west = shapely.intersection(whole, shapely.box(0.0, -90.0, 180.0, 90.0))
+    east = shapely.intersection(whole, shapely.box(180.0, -90.0, 360.0, 90.0))
+    east = shapely.transform(east, lambda c: np.column_stack([c[:, 0] - 360.0, c[:, 1]]))
+    kind = "Polygon" if geom.geom_type in ("Polygon", "MultiPolygon") else "LineString"
+    parts = [
+        g
+        for piece in (west, east)
+        for g in shapely.get_parts(piece)
+        if g.geom_type == kind and not g.is_empty
+    ]
+    return shapely.MultiPolygon(parts) if kind == "Polygon" else shapely.MultiLineString(parts)
+
+
 def _rounded(coords):
     if isinstance(coords, (list, tuple)) and coords and isinstance(coords[0], (int, float)):
         return [round(float(c), DECIMALS) for c in coords]
@@ -48,7 +75,7 @@ def _rounded(coords):
 
 def geometry(frame: LocalFrame, geom: BaseGeometry) -> dict:
     """A local geometry [m] as an RFC 7946 GeoJSON geometry object."""
-    g = mapping(rfc7946(frame.to_lonlat(geom)))
+    g = mapping(rfc7946(cut_at_antimeridian(frame.to_lonlat(geom))))
     return {"type": g["type"], "coordinates": _rounded(g["coordinates"])}
 
 
