@@ -700,10 +700,11 @@ class Scenario:
         an exit within the capture radius of the entry ends the mission as it starts."""
         v, w = self.vehicle.speed_m_s, self.wind.speed_m_s
         dx, dy = self.exit_xy[0] - self.entry.x_m, self.exit_xy[1] - self.entry.y_m
-        if math.hypot(dx, dy) <= self.capture_radius_m:
+        apart = math.hypot(dx, dy)  # entry to exit [m]
+        if apart <= self.capture_radius_m:
             raise ParameterError(
                 f"mission.exit=({self.exit_xy[0]:.0f}, {self.exit_xy[1]:.0f}) m: "
-                f"{math.hypot(dx, dy):.0f} m from the entry, within mission.capture_radius_m="
+                f"{apart:.0f} m from the entry, within mission.capture_radius_m="
                 f"{self.capture_radius_m:g} m, so the mission would end where it starts; "
                 f"allowed: an exit more than {self.capture_radius_m:g} m from the entry "
                 "(mission.exit.x_m and mission.exit.y_m, or the region file's exit Point), or "
@@ -711,10 +712,10 @@ class Scenario:
             )
         if self.wind.calm:
             reach = v * self.budget_s
-            if math.hypot(dx, dy) > reach:
+            if apart > reach:
                 raise ParameterError(
                     f"mission.exit=({self.exit_xy[0]:.0f}, {self.exit_xy[1]:.0f}) m: "
-                    f"{math.hypot(dx, dy):.0f} m from the entry, farther than the budget's "
+                    f"{apart:.0f} m from the entry, farther than the budget's "
                     f"{self.budget_s:.0f} s fly at vehicle.speed_m_s={v:g} m/s; allowed: an exit "
                     f"within {reach:.0f} m of the entry (mission.exit.x_m and mission.exit.y_m, "
                     "or the region file's exit Point), or a larger battery.capacity_mah"
@@ -726,10 +727,10 @@ class Scenario:
                 f"{v:g} m/s), which could not make headway against it; allowed: < {v:g} [m/s]"
             )
         wn, we = self.wind.mean_ne_m_s
-        across = (-wn * dy + we * dx) / max(math.hypot(dx, dy), 1e-9)
-        along = (wn * dx + we * dy) / max(math.hypot(dx, dy), 1e-9)
+        across = (-wn * dy + we * dx) / max(apart, 1e-9)
+        along = (wn * dx + we * dy) / max(apart, 1e-9)
         ground = along + math.sqrt(v * v - across * across)
-        need = math.hypot(dx, dy) / ground
+        need = apart / ground
         if need > self.budget_s:
             raise ParameterError(
                 f"wind.speed_m_s={w:g}: from wind.from_deg={self.wind.from_deg:g} the straight "

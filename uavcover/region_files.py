@@ -52,6 +52,10 @@ FILE_PROPERTIES = ("no_fly", "role", "heading_deg")
 """The properties a region file's features are read for (module docstring)."""
 
 
+SHAPEFILE_ALIASES = {"heading_de": "heading_deg"}
+"""Attribute names a Shapefile truncates to 10 characters, and what they stand for."""
+
+
 def canonical_properties(props: dict) -> dict:
     """``props`` with ``FILE_PROPERTIES`` also under their own names when a file spells them
     in another case or with ``-`` or spaces (``NO_FLY``, ``no-fly``, ``nofly``); a name
@@ -59,14 +63,11 @@ def canonical_properties(props: dict) -> dict:
     out = dict(props)
     for key, value in props.items():
         name = re.sub(r"[\s\-]+", "_", str(key).strip().lower())
-        name = {"nofly": "no_fly", "heading_de": "heading_deg"}.get(name, name)
+        name = "no_fly" if name == "nofly" else SHAPEFILE_ALIASES.get(name, name)
         if name in FILE_PROPERTIES and name not in props:
             out.setdefault(name, value)
     return out
 
-
-SHAPEFILE_ALIASES = {"heading_de": "heading_deg"}
-"""Attribute names a Shapefile truncates to 10 characters, and what they stand for."""
 
 Feature = tuple[str, BaseGeometry, dict]
 """(label for messages, geometry in the file's CRS, attributes)."""
@@ -112,7 +113,7 @@ def read_features(path: Path, field: str = "region") -> tuple[list[Feature], str
                 meta, _, wkbs, columns = read_layer(str(path), layer=layer, force_2d=True)
                 if len(wkbs) == 0:
                     continue  # an empty layer (a KML's empty folder)
-                layer_crs = _layer_crs(meta.get("crs"), where, layer, len(layers))
+                layer_crs = _layer_crs(meta.get("crs"), where, layer, len(layers), path.suffix)
                 crs = crs or layer_crs
                 names = [str(n) for n in meta["fields"]]
                 to_first = _transformer(layer_crs, crs)
@@ -132,15 +133,12 @@ def read_features(path: Path, field: str = "region") -> tuple[list[Feature], str
     return features, crs
 
 
-def _layer_crs(crs: str | None, where: str, layer: str, layers: int) -> str:
-    """The layer's CRS as a string ``LocalFrame`` takes; ``ParameterError`` without one."""
+def _layer_crs(crs: str | None, where: str, layer: str, layers: int, suffix: str) -> str:
+    """The layer's CRS as a string ``LocalFrame`` takes; ``ParameterError`` without one
+    (``suffix``: the file's, to name a Shapefile's .prj)."""
     if not crs:
         of = f" (layer {layer!r})" if layers > 1 else ""
-        shp = (
-            " (a Shapefile needs its .prj)"
-            if where.lower().rstrip("'").endswith((".shp", ".zip"))
-            else ""
-        )
+        shp = " (a Shapefile needs its .prj)" if suffix.lower() in (".shp", ".zip") else ""
         raise ParameterError(
             f"{where}: the file names no coordinate reference system{of}{shp}; allowed: a "
             "file with a CRS (KML is always WGS84 lon/lat)"
