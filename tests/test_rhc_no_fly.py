@@ -12,6 +12,7 @@ from uavcover.airspace import Airspace
 from uavcover.cli import run_mission_from_config
 from uavcover.config import build_scenario
 from uavcover.planners.homeward import WayHome, way_home
+from uavcover.planners.rhc import MARGIN_WEIGHT, ZONE_WEIGHT
 
 SQUARE = "region='POLYGON((0 0, 800 0, 800 800, 0 800, 0 0))'"
 KINEMATIC = ["sim=kinematic", "turn_rates.bound_rad_s=0.3142"]
@@ -227,3 +228,64 @@ def test_in_a_steady_wind_the_turn_home_never_swings_into_a_zone():
     assert s["no_fly_violation_m"] == 0.0
     assert flown_clearance_m(result) >= kept_margin_m(result) - 1.0  # the margin, to a step
     assert s["end_reason"] == "exit"
+
+
+def test_where_every_candidate_breaks_the_keep_out_the_zone_itself_weighs_most():
+    """Ranked by length in the keep-out alone, a step across a 30 m corridor (60 m in the
+    keep-out with its 15 m margin) beat one that turned away inside the margin, and the
+    wind sweep's rhc crossed the corridor. A metre flown in a zone now outweighs any
+    length in the margin and any escape circle; a metre of the step in the margin outweighs
+    the circle."""
+    from uavcover.airspace import build_region
+    from uavcover.coverage import CoverageMap
+    from uavcover.footprint import footprint_of
+    from uavcover.planners.rhc import RecedingHorizonPlanner
+
+    corridor = "POLYGON((400 0, 430 0, 430 800, 400 800, 400 0))"
+    s = build_scenario(compose_config([*KINEMATIC, SQUARE, f"no_fly='{corridor}'"]))
+    planner = RecedingHorizonPlanner(s, CoverageMap(build_region(s), footprint_of(s.sensor)))
+    assert s.no_fly_margin_m == 15.0
+    across = planner.intrusion_m(np.array([370.0, 460.0]), np.array([300.0, 300.0]))
+    assert across == pytest.approx(60.0 * MARGIN_WEIGHT + 30.0 * ZONE_WEIGHT, rel=1e-6)
+    along = planner.intrusion_m(np.array([392.0, 392.0]), np.array([100.0, 700.0]))
+    assert along == pytest.approx(600.0 * MARGIN_WEIGHT, rel=1e-6)
+    circle = 2 * math.pi * planner.turn_m + planner.circle_reach_m(
+        planner.bound
+    )  # the most a circle adds
+    assert along + circle < across
+    assert circle < MARGIN_WEIGHT * 1.0  # a metre of the step in the margin outweighs it
+    clear = planner.intrusion_m(np.array([100.0, 300.0]), np.array([300.0, 300.0]))
+    assert clear == 0.0
+
+
+def test_in_turbulence_rhc_keeps_a_steps_gust_displacement_off_the_zones():
+    """rhc flies a step open-loop on its prediction in the mean wind; gusts carried it 20 m
+    off one and into a corridor. Its keep-out grows by 2 sigma_v tau in Dryden turbulence
+    (24 m in moderate at tau = 6 s), and only then."""
+    from uavcover.airspace import build_region
+    from uavcover.coverage import CoverageMap
+    from uavcover.dryden import low_altitude_sigmas
+    from uavcover.footprint import footprint_of
+    from uavcover.planners.rhc import GUST_SIGMAS, RecedingHorizonPlanner, gust_allowance_m
+
+    base = [*KINEMATIC, SQUARE, "no_fly='POLYGON((400 0, 430 0, 430 800, 400 800, 400 0))'"]
+
+    def scenario(*extra):
+        return build_scenario(compose_config([*base, *extra]))
+
+    gusty = scenario("wind=dryden", "wind.intensity=moderate", "wind.speed_m_s=2")
+    sigma_v = low_altitude_sigmas(gusty.wind.altitude_m, "moderate")[1]
+    allowance = gust_allowance_m(gusty, 6.0)
+    assert allowance == pytest.approx(GUST_SIGMAS * sigma_v * 6.0)
+    assert 20.0 < allowance < 30.0
+    assert gust_allowance_m(gusty, 2.0) == pytest.approx(allowance / 3.0)  # one step's worth
+    for still in (
+        scenario(),
+        scenario("wind=steady"),
+        scenario("wind=dryden", "planner.wind_aware=false"),
+    ):
+        assert gust_allowance_m(still, 6.0) == 0.0
+    planner = RecedingHorizonPlanner(
+        gusty, CoverageMap(build_region(gusty), footprint_of(gusty.sensor))
+    )
+    assert planner.airspace.margin_m == pytest.approx(gusty.no_fly_margin_m + allowance)

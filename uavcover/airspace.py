@@ -78,10 +78,11 @@ class Airspace:
         self._pairs: dict[tuple[float, float, float, float], float] = {}
 
     @classmethod
-    def build(cls, scenario: Scenario) -> Airspace:
+    def build(cls, scenario: Scenario, extra_margin_m: float = 0.0) -> Airspace:
+        """The scenario's zones with its margin (plus ``extra_margin_m``) and turn radius."""
         zones = build_no_fly(scenario)
         turn = scenario.vehicle.speed_m_s / scenario.omega_bound_rad_s
-        return cls(zones, scenario.no_fly_margin_m, turn)
+        return cls(zones, scenario.no_fly_margin_m + extra_margin_m, turn)
 
     @property
     def nodes(self) -> np.ndarray:

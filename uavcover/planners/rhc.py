@@ -63,9 +63,48 @@ the field benchmark (6-DOF) at 2, 4 and 8 steps: the most battery left by a run 
 covered 7.5, 4.7 and 2.9 %, the mean coverage 75.7, 75.5 and 75.9 % (73.9 % without);
 8 is chosen for the battery it leaves."""
 
+ZONE_WEIGHT = 1.0e6
+"""What a metre of a candidate's step inside a no-fly zone itself weighs, against
+``MARGIN_WEIGHT`` for a metre of it inside the keep-out and 1 for a metre of its end's
+escape circle there (the circle checks the next step; it is not flown). Where every
+candidate breaks the keep-out, candidates are ranked by what the step flies in the zones,
+then by what it flies in the margin, then by the circle: each weight is more than the
+lesser terms can add up to (a step and a drifting circle are at most a few hundred
+metres). Ranked by length in the keep-out alone, in a wind whose escape circles all drift
+into a power-line corridor's margin, the step that ran into the margin beat the ones that
+turned away, and the next crossed the corridor (60 m in the keep-out, 30 m in the zone,
+its end's circles clear): 57 of the 768 rhc runs of the wind sweep crossed it."""
+
+MARGIN_WEIGHT = 1.0e3
+"""What a metre of a candidate's step inside the keep-out weighs (``ZONE_WEIGHT``)."""
+
+GUST_SIGMAS = 2.0
+"""Standard deviations of the lateral gust's displacement over one step that rhc's keep-out
+adds to the margin in turbulence (``gust_allowance_m``; the displacement is about sigma_v
+tau while tau is short against the gust's time scale L_v / V, 15-20 s at the default
+altitude): 12 m in light, 24 m in moderate turbulence at tau = 6 s. rhc flies each step
+open-loop on its prediction in the mean wind, and with the margin alone moderate gusts
+carried it 20 m off a step and into de_wheat_pylons' corridor; with it, none of the 25
+wind-aware rhc runs of the wind sweep that entered the corridor did."""
+
 OVERHEAD_AFTER = 0.1
 """In a wind, rhc scales its reserve by the measured overhead once this fraction of the
 battery is drawn (the surveys' ``follower.BUDGET_CHECK_AFTER``, for the same reason)."""
+
+
+def gust_allowance_m(scenario: Scenario, tau_s: float) -> float:
+    """What rhc's keep-out adds to ``mission.no_fly_margin_m`` in turbulence [m]:
+    ``GUST_SIGMAS`` times the lateral gust's RMS (``dryden.low_altitude_sigmas``) over one
+    step, how far the air mass may carry the vehicle off the step it predicted in the mean
+    wind before the next decision; 0 without turbulence, and for a planner that plans as
+    in calm air (``planner.wind_aware=false``)."""
+    w = scenario.wind
+    if w.kind != "dryden" or not scenario.plans_in_wind:
+        return 0.0
+    from ..dryden import low_altitude_sigmas
+
+    _, sigma_v, _ = low_altitude_sigmas(w.altitude_m, w.intensity)
+    return GUST_SIGMAS * sigma_v * tau_s
 
 
 class RecedingHorizonPlanner:
@@ -112,7 +151,7 @@ class RecedingHorizonPlanner:
         # rate flies all the way round, ``wind.ground_turn_radius_m``)
         self.turn_m = ground_turn_radius_m(self.speed, self.wind_m_s, self.turn_rate)
         self.turn_w = float(self.power.power_w(load_factor(self.turn_rate, self.speed)))
-        self.airspace = Airspace.build(scenario)
+        self.airspace = Airspace.build(scenario, gust_allowance_m(scenario, r.tau_s))
         self.zoned = not self.airspace.empty
         self.way_home = way_home(coverage.region, self.airspace, scenario)
         self._zones_home: WayHome | None = None  # ``route_home``'s fallback, on first use
@@ -269,12 +308,17 @@ class RecedingHorizonPlanner:
 
     # -- no-fly zones ---------------------------------------------------------------------------
     def intrusion_m(self, px: np.ndarray, py: np.ndarray) -> float:
-        """How far the polyline (px, py) runs inside the keep-out [m]: 0 when it keeps the
-        margin, at least ``NO_FLY_TOUCH_M`` when it does not."""
-        if self.airspace.clear(px, py):
+        """How far the step's polyline (px, py) runs inside the keep-out, weighted: each
+        metre inside the keep-out ``MARGIN_WEIGHT``, each inside a zone itself
+        ``ZONE_WEIGHT`` more [m]; 0 when it keeps the margin, at least ``NO_FLY_TOUCH_M``
+        when it does not."""
+        a = self.airspace
+        if a.clear(px, py):
             return 0.0
         line = shapely.LineString(np.column_stack([px, py]))
-        inside = float(shapely.intersection(self.airspace.keep_out, line).length)
+        inside = MARGIN_WEIGHT * float(shapely.intersection(a.keep_out, line).length)
+        if shapely.intersects(a.no_fly, line):
+            inside += ZONE_WEIGHT * float(shapely.intersection(a.no_fly, line).length)
         return max(inside, NO_FLY_TOUCH_M)
 
     def escape_circles(
