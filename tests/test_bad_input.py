@@ -363,13 +363,14 @@ GUSTY_PYLONS = [
     "experiment=wind",
     "region=de_wheat_pylons",
     "planner=rhc",
-    "planner.wind_aware=true",
-    "wind.speed_m_s=0",
+    "planner.wind_aware=false",
+    "wind.speed_m_s=4",
     "wind.intensity=light",
     "wind.seed=0",
 ]
-"""A wind run in which rhc, in light turbulence, crosses the pylons' corridor (from 45 deg:
-31.4 m, results/wind.csv); ``wind.from_deg`` is added."""
+"""A wind run in which rhc, planning as in calm air in a 4 m/s wind with light turbulence,
+crosses the pylons' corridor (from 45 deg: 31.6 m, results/wind.csv; wind-aware it no
+longer does); ``wind.from_deg`` is added."""
 
 
 def test_a_flight_into_a_no_fly_zone_warns_and_exits_3(tmp_path):
