@@ -182,10 +182,7 @@ def experiment_keys(name: str, results: Path, cache) -> tuple[list[str], dict, b
                 "export": None if tau is None else float(tau),
                 "paths": bool(cfg.get("export_paths")),
             }
-    index.parent.mkdir(parents=True, exist_ok=True)
-    tmp = index.with_name(f".{index.name}.{os.getpid()}")
-    tmp.write_text(json.dumps({"inputs": digest, "keys": keys, "exports": exports}))
-    tmp.replace(index)
+    write_index(name, results, keys, exports)
     return keys, exports, True
 
 
@@ -316,6 +313,43 @@ def checked_experiments(names: list[str], results: Path) -> dict[str, int]:
         return dict(zip(names, pool.map(up_to_date, names, [results] * len(names)), strict=True))
 
 
+def index_from_table(name: str, results: Path) -> None:
+    """Index the run keys of the table a sweep of ``name`` just wrote (``KEY_INDEX``): the
+    keys the sweep computed from Hydra's own composition of each job, so that the check
+    after the sweeps (``up_to_date``) verifies their entries without composing every job's
+    config and scenario again (~7 s over every experiment). A table with a failed row is
+    not indexed."""
+    import pandas as pd
+    from hydra import compose, initialize_config_dir
+
+    from uavcover.cli import CONF_DIR
+    from uavcover.config import register_configs
+
+    try:
+        rows = pd.read_csv(results / f"{name}.csv")
+    except (OSError, ValueError):
+        return
+    if rows.empty or (rows["status"] != "ok").any():
+        return
+    register_configs()
+    with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
+        cfg = compose("config", overrides=[f"experiment={name}"])
+    tau = cfg.get("export_trajectory_tau_s")
+    paths = bool(cfg.get("export_paths"))
+    exports = {"export": None if tau is None else float(tau), "paths": paths}
+    write_index(name, results, [str(k) for k in rows["run_key"]], exports)
+
+
+def write_index(name: str, results: Path, keys: list[str], exports: dict) -> None:
+    """``results/runs/.keys/<name>.json``: the run keys and exports with their inputs' digest."""
+    index = results / "runs" / KEY_INDEX / f"{name}.json"
+    index.parent.mkdir(parents=True, exist_ok=True)
+    digest = key_inputs_digest(name, results)
+    tmp = index.with_name(f".{index.name}.{os.getpid()}")
+    tmp.write_text(json.dumps({"inputs": digest, "keys": keys, "exports": exports}))
+    tmp.replace(index)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--experiments", nargs="*", default=list(EXPERIMENTS))
@@ -353,6 +387,7 @@ def _reproduce(args) -> int:
     checked = {} if args.overrides else checked_experiments(args.experiments, args.results)
     swept: list[str] = []
     unfinished: set[str] = set()  # sweeps that failed (already named in ``failed``)
+    todo = []
     for name in args.experiments:
         runs = checked.get(name, 0)
         if runs:
@@ -362,6 +397,8 @@ def _reproduce(args) -> int:
                 flush=True,
             )
             continue
+        todo.append(name)
+    for name in todo:
         flew = True
         swept.append(name)
         sweep = [
@@ -386,6 +423,9 @@ def _reproduce(args) -> int:
                 f"{name}: the sweep did not finish"
             ]
     if swept and not args.overrides:  # check what flew, and index its run keys (KEY_INDEX)
+        for name in swept:
+            if name not in unfinished:
+                index_from_table(name, args.results)
         for name, runs in checked_experiments(swept, args.results).items():
             if not runs and name not in unfinished:
                 failed.append(f"{name}: its table does not match the cache after the sweep")

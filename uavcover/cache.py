@@ -11,9 +11,11 @@ again rather than mixed in.
 
 An entry is built in a temporary folder beside the cache (``runs/.tmp-<key>-...``), its
 ``manifest.json`` written last (every file's name, size and sha256, and the row count of
-``trajectory.csv``), and the folder renamed into place whole. An entry is used only if it
-verifies: the manifest parses and names this key, every file of the manifest is there with
-its size and hash, ``trajectory.csv`` has its rows and ``summary.json`` parses. Anything
+``trajectory.csv`` where the run wrote one: a sweep's runs write it only where the sweep
+exports them, ``cli.trajectory_wanted``), and the folder renamed into place whole. An
+entry is used only if it verifies: the manifest parses and names this key, every file of
+the manifest is there with its size and hash, ``trajectory.csv`` (if any) has its rows and
+``summary.json`` parses. Anything
 else (a truncated or deleted file, an entry from before manifests) is logged in one line
 and the run is flown again. A lock per key (``runs/.locks/<key>.lock``, the ``filelock``
 library) makes concurrent sweeps on one results folder fly a run once and never see a
@@ -40,9 +42,10 @@ from .params import Scenario
 
 log = logging.getLogger(__name__)
 PACKAGE_DIR = Path(__file__).resolve().parent
-RUN_FILES = ("summary.json", "trajectory.csv")
-"""Files every entry holds (the plots and the exports are kept too when a sweep writes them:
-``plot``, ``export.files``)."""
+RUN_FILES = ("summary.json",)
+"""Files every entry holds (trajectory.csv, the plots and the exports are kept too when a
+sweep writes them: ``trajectory``, ``plot``, ``export.files``; the run key says whether
+trajectory.csv is written)."""
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = 1
 

@@ -80,14 +80,16 @@ def make_executor(scenario, sim: dict):
     return None
 
 
-def fly(scenario, sim: dict, progress=None) -> MissionResult:
+def fly(scenario, sim: dict, progress=None, coverage_samples: bool = True) -> MissionResult:
     """Fly a validated scenario on the ``sim`` group's executor, labelled for the outputs
-    (``progress``: ``run_mission``'s per-step hook, e.g. ``progress.mission_progress``)."""
+    (``progress``: ``run_mission``'s per-step hook, e.g. ``progress.mission_progress``;
+    ``coverage_samples``: the per-sample covered area, for trajectory.csv)."""
     from .airspace import build_region
     from .mission import run_mission
 
     build_region(scenario)  # fail on a bad region before any flying
-    result = run_mission(scenario, make_executor(scenario, sim), progress=progress)
+    executor = make_executor(scenario, sim)
+    result = run_mission(scenario, executor, progress=progress, coverage_samples=coverage_samples)
     result.labels.update(sim=sim["kind"], region=scenario.region_name)
     return result
 
@@ -108,12 +110,14 @@ def run_mission_from_config(cfg: DictConfig, progress: bool = True) -> MissionRe
 
 
 def export_settings(cfg: DictConfig, sweep: bool = False) -> dict:
-    """The ``export`` keys plus the flight altitude, for ``write_outputs``, checked; with
+    """The ``export`` keys plus the flight altitude and whether trajectory.csv is written
+    (``trajectory``, :func:`trajectory_wanted`), for ``write_outputs``, checked; with
     ``export.files`` null resolved for a single run (the exports are written) or a sweep's
     run (they are not: thousands of plans nobody flies cost a sixth of a 6-DOF run each)."""
     out = dict(OmegaConf.to_container(cfg.export, resolve=True))
     out["files"] = not sweep if out.get("files") is None else bool(out["files"])
     out["altitude_m"] = float(cfg.sim.altitude_m)
+    out["trajectory"] = trajectory_wanted(cfg, sweep)
     checks = (("home_lat_deg", -90.0, 90.0), ("home_lon_deg", -180.0, 180.0))
     for key, lo, hi in checks:
         if not lo <= float(out[key]) <= hi:
@@ -133,6 +137,32 @@ def export_settings(cfg: DictConfig, sweep: bool = False) -> dict:
     return out
 
 
+def trajectory_wanted(cfg: DictConfig, sweep: bool) -> bool:
+    """Whether a run writes trajectory.csv: ``trajectory``, with null resolved for a single
+    run (it does) or a sweep's run (only one the sweep exports: every run with
+    ``export_paths``, the paper scenario's run at ``export_trajectory_tau_s``; a 1 MB table
+    per run cost an eighth of a 6-DOF run to write and filled the cache at 1 GB per
+    1,000 runs). ``ParameterError`` for ``trajectory=false`` in a sweep that exports paths
+    or an example run: those are read from the runs' trajectory.csv."""
+    asked = cfg.get("trajectory")
+    if not sweep:
+        return asked is None or bool(asked)
+    tau = cfg.get("export_trajectory_tau_s")
+    paths = bool(cfg.get("export_paths"))
+    if asked is not None and not asked and (paths or tau is not None):
+        what = "export_paths=true" if paths else f"export_trajectory_tau_s={float(tau):g}"
+        raise ParameterError(
+            f"trajectory=false: this sweep exports from its runs' trajectory.csv ({what}); "
+            "allowed: null or true, or the export turned off"
+        )
+    if asked is not None:
+        return bool(asked)
+    example = (
+        tau is not None and abs(float(cfg.tau) - float(tau)) < 1e-9 and int(cfg.scenario.index) == 0
+    )
+    return paths or example
+
+
 class RunDirError(ParameterError):
     """The run folder cannot take the run's files (unwritable, or a name there is a folder)."""
 
@@ -140,15 +170,19 @@ class RunDirError(ParameterError):
 EXPORT_FILES = ("mission.geojson", "mission.plan", "mission.waypoints", "mission.kml")
 
 
-def output_names(plot: bool, sixdof: bool, exports: bool = True) -> tuple[str, ...]:
+def output_names(
+    plot: bool, sixdof: bool, exports: bool = True, trajectory: bool = True
+) -> tuple[str, ...]:
     """The ``OUTPUT_FILES`` a run writes: no PNGs without ``plot``, tracking.png on the 6-DOF,
-    the ``EXPORT_FILES`` with ``exports`` (``export.files``)."""
+    the ``EXPORT_FILES`` with ``exports`` (``export.files``), trajectory.csv with
+    ``trajectory``."""
     return tuple(
         n
         for n in OUTPUT_FILES
         if (plot or not n.endswith(".png"))
         and (sixdof or n != "tracking.png")
         and (exports or n not in EXPORT_FILES)
+        and (trajectory or n != "trajectory.csv")
     )
 
 
@@ -193,11 +227,12 @@ def write_outputs(
     them (nothing of this run is left then). The exports' warnings (one line each: a
     mission that did not end at its exit, legs across a no-fly zone) go into ``warnings``."""
     summary = result.summary()
-    frame = result.to_frame()
     export = {**DEFAULT_EXPORT, **(export or {})}
     exports = export["files"] is None or bool(export["files"])
+    trajectory = bool(export["trajectory"])
+    frame = result.to_frame() if (trajectory or plot or exports) else None
     sixdof = summary.get("sim") == "sixdof"
-    names = output_names(plot, sixdof, exports)
+    names = output_names(plot, sixdof, exports, trajectory)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         check_run_dir(out_dir, names)
@@ -206,7 +241,8 @@ def write_outputs(
         raise RunDirError(_run_dir_message(out_dir, ex)) from None
     temps = {name: stage / name for name in names}
     try:
-        write_csv(frame, temps["trajectory.csv"])
+        if trajectory:
+            write_csv(frame, temps["trajectory.csv"])
         temps["summary.json"].write_text(json.dumps(summary, indent=2) + "\n")
         if plot:
             _plot(result, summary, frame, temps["mission.png"])
@@ -247,7 +283,11 @@ def _commit(stage: Path, out_dir: Path, names: tuple[str, ...]) -> None:
         raise
 
 
-DEFAULT_EXPORT = {**dataclasses.asdict(ExportConf()), "altitude_m": SimConf.altitude_m}
+DEFAULT_EXPORT = {
+    **dataclasses.asdict(ExportConf()),
+    "altitude_m": SimConf.altitude_m,
+    "trajectory": True,
+}
 
 
 def _export(result: MissionResult, summary: dict, frame, export: dict, temps: dict) -> tuple:
@@ -382,8 +422,9 @@ def _sweep_job(cfg: DictConfig, out_dir: Path) -> dict:
             hit = summary is not None
             if not hit:
                 with cache.build(key) as entry:
-                    result = fly(scenario, sim)
                     plot = bool(cfg.plot)  # null: no PNG in a sweep unless asked
+                    framed = export["trajectory"] or plot or export["files"]  # a frame is made
+                    result = fly(scenario, sim, coverage_samples=framed)
                     summary = write_outputs(result, entry, plot=plot, export=export)
             cache.restore(key, out_dir)
         row = {
@@ -447,7 +488,8 @@ def _app(cfg: DictConfig) -> dict:
     try:
         export = export_settings(cfg)
         plot = cfg.plot is None or bool(cfg.plot)  # null: a single run draws its PNGs
-        check_run_dir(out_dir, output_names(plot, cfg.sim.kind == "sixdof", export["files"]))
+        names = output_names(plot, cfg.sim.kind == "sixdof", export["files"], export["trajectory"])
+        check_run_dir(out_dir, names)
         result = run_mission_from_config(cfg)
         notes: list[str] = []
         summary = write_outputs(result, out_dir, plot=plot, export=export, warnings=notes)

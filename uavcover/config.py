@@ -387,6 +387,8 @@ class UavcoverConf:
     results_dir : [path] sweeps: folder of the per-experiment CSVs and the run cache.
     plot : [bool] write mission.png (and tracking.png on the 6-DOF); null = single runs
         do, sweeps do not.
+    trajectory : [bool] write trajectory.csv; null = single runs do, and of a sweep's runs
+        those it exports (export_paths, the export_trajectory_tau_s run), the others not.
     export_trajectory_tau_s : [s] sweeps: copy the run with this tau to
         results/<experiment>_tau<tau>_* (Figs. 10-11); null = none.
     export_paths : [bool] sweeps: every run's flown path to results/<experiment>_paths.json.
@@ -406,6 +408,7 @@ class UavcoverConf:
     experiment_name: str = "sweep"
     results_dir: str = "results"
     plot: Optional[bool] = None
+    trajectory: Optional[bool] = None
     export_trajectory_tau_s: Optional[float] = None
     export_paths: bool = False
     tau: float = _R.tau_s

@@ -107,6 +107,7 @@ def run_mission(
     executor: Executor | None = None,
     planner: StepPlanner | None = None,
     progress=None,
+    coverage_samples: bool = True,
 ) -> MissionResult:
     """Fly one mission: plan a step, fly it on ``executor``, replan from where the vehicle is.
 
@@ -116,6 +117,11 @@ def run_mission(
     also T_f under the time constraint) or when the vehicle, once a decision has turned it
     home (``Decision.homing``: S = 0 for rhc), comes within the capture radius of the exit
     (docs/reproduction.md, reading 7).
+
+    ``coverage_samples`` records the covered area at every sample (the trajectory's
+    ``covered_area_m2``, trajectory.csv's column); without it the trajectory has no such
+    column and the mission is flown the same, a tenth faster on the 6-DOF (a sweep's run
+    that writes no trajectory.csv).
     """
     started = time.perf_counter()
     s = scenario.settings
@@ -174,16 +180,18 @@ def run_mission(
         fy = np.concatenate(([state.y_m], flight["y_m"][:n]))
         before = coverage.covered_area_m2
         fpsi = np.concatenate(([state.psi_rad], flight["psi_rad"][:n]))
-        ends = np.append(np.arange(PREFIX_STRIDE, n, PREFIX_STRIDE), n)  # prefix i: samples 0..i
-        seen = coverage.prefix_new_areas(fx, fy, fpsi, ends)
+        if coverage_samples:
+            ends = np.append(np.arange(PREFIX_STRIDE, n, PREFIX_STRIDE), n)  # prefix: 0..i
+            seen = coverage.prefix_new_areas(fx, fy, fpsi, ends)
         new = coverage.add(fx, fy, fpsi)  # the global update is the reference; prefixes fill in
-        prefix = _prefix_new_area(ends, seen, new)
+        if coverage_samples:
+            prefix = _prefix_new_area(ends, seen, new)
+            record("covered_area_m2", before + np.maximum.accumulate(prefix))
         no_fly_m += airspace.inside_m(fx, fy)
         for name, values in flight.items():
             record(name, values[:n] + (t if name == "t_s" else 0.0))
         record("omega_cmd_rad_s", np.full(n, decision.omega_rad_s))
         record("energy_left_j", left[:n])
-        record("covered_area_m2", before + np.maximum.accumulate(prefix))
         record("step", np.full(n, k))
         record("x_plan_m", decision.plan_x_m[:n])
         record("y_plan_m", decision.plan_y_m[:n])

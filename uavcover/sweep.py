@@ -370,6 +370,9 @@ def export_trajectory(frame: pd.DataFrame, results_dir: Path, experiment: str, t
         if cache.get(key) is None:
             log.warning("not exporting %s: its cache entry %s does not verify", stem, key)
             return
+        if "trajectory.csv" not in cache.files(key):
+            log.warning("not exporting %s: run %s wrote no trajectory.csv", stem, key)
+            return
         cache.copy_out(key, "trajectory.csv", results_dir / f"{stem}_trajectory.csv")
         out = results_dir / f"{stem}_summary.json"
         tmp = out.with_name(f".{out.name}.partial")
@@ -401,6 +404,8 @@ def paths_document(frame: pd.DataFrame, results_dir: Path) -> dict:
         summary = cache.get(key)
         if summary is None:
             raise ValueError(f"cache entry {key} does not verify; cannot export its path")
+        if "trajectory.csv" not in cache.files(key):
+            raise ValueError(f"run {key} wrote no trajectory.csv; cannot export its path")
         traj = pd.read_csv(cache.path(key) / "trajectory.csv", usecols=["x_m", "y_m"])
         line = shapely.LineString(traj[["x_m", "y_m"]].to_numpy())
         xy = shapely.get_coordinates(line.simplify(PATHS_TOLERANCE_M, preserve_topology=False))
@@ -444,7 +449,8 @@ def export_is_current(results_dir: Path, experiment: str, tau: float, key: str) 
     manifest = json.loads((cache.path(key) / "manifest.json").read_text())
     stem = f"{experiment}_tau{tau:g}"
     copy = Path(results_dir) / f"{stem}_trajectory.csv"
-    if not copy.is_file() or file_digest(copy)[1] != manifest["files"]["trajectory.csv"]["sha256"]:
+    want = manifest["files"].get("trajectory.csv")
+    if want is None or not copy.is_file() or file_digest(copy)[1] != want["sha256"]:
         return False
     copy = Path(results_dir) / f"{stem}_summary.json"
     try:

@@ -17,11 +17,14 @@
   pool is not blamed. A job that dies again becomes a failed row; the others finish.
 - **jobs composed cheaply in the workers.** Each job's config comes from
   ``loader.SweepConfigLoader``: a full compose once per distinct set of config-group
-  choices and worker, checked against Hydra's own, then the job's values applied to a copy.
+  choices and worker, checked against Hydra's own, then the job's values applied to a copy
+  (on the joblib launcher, to the worker's one working copy: ``load_job_config``).
 - **jobs run leanly on the joblib launcher.** ``joblib_jobs`` runs each job as Hydra's
   ``run_job`` does, setting the Hydra config once instead of three times and returning no
   config copies (the rows come from the sweep's state): ~45 ms less per job, in the worker
   and in the launching process (a 2-job sweep of 54 6-DOF runs: 18.2 s -> 15.3 s).
+- **workers released at the end.** On the joblib launcher the workers are killed, idle,
+  once every job has run, not shut down one by one by loky as the command exits.
 - **progress and the table.** A bar with ETA on stderr while the jobs fly, then the
   sweep's table (``uavcover.sweep.finish``) and a summary over the axes swept.
 """
@@ -77,6 +80,9 @@ class UavcoverSweeper(BasicSweeper):
         jobs = [list(j) for batch in self.split_arguments(overrides, None) for j in batch]
         swept = list(dict.fromkeys(o.key_or_group for o in overrides if o.is_sweep_override()))
         self.validate_jobs(jobs)  # raises before anything is written
+        from uavcover.cli import trajectory_wanted
+
+        trajectory_wanted(self.config, sweep=True)  # trajectory=false beside an export
 
         results_dir = Path(str(self.config.results_dir))
         experiment = str(self.config.experiment_name)
@@ -96,6 +102,7 @@ class UavcoverSweeper(BasicSweeper):
             state.start({"experiment": experiment, "swept": swept, "jobs": len(jobs)})
             with SweepProgress(experiment, len(jobs), state.rows_since):
                 order = self.launch_all(jobs, extra, state, swept, experiment)
+            self.release_workers()
             frame, table = sw.finish(
                 state,
                 results_dir,
@@ -243,6 +250,19 @@ class UavcoverSweeper(BasicSweeper):
             launch(self.launcher, jobs, initial_job_idx)
         else:
             self.launcher.launch(jobs, initial_job_idx=initial_job_idx)
+
+    def release_workers(self) -> None:
+        """On Hydra's joblib launcher, stop its workers once every job has run: killed idle
+        rather than left to loky's exit handler, which shuts each down in turn as the
+        command exits (~0.6 s a sweep, after its table is written)."""
+        kind = type(self.launcher)
+        if (kind.__module__, kind.__qualname__) != JOBLIB_LAUNCHER:
+            return
+        from joblib.externals.loky import reusable_executor
+
+        executor = reusable_executor._executor  # joblib's workers (None before the first)
+        if executor is not None:
+            executor.shutdown(wait=True, kill_workers=True)
 
     def launch_all(self, jobs, extra, state, swept, experiment) -> dict[int, int]:
         """Launch every job; relaunch what a dead worker took with it. Returns the map from

@@ -9,6 +9,10 @@ process (~10 ms, and as much again to unpickle it there, on a core the workers n
 uavcover's sweeper reads its rows from the sweep's own state (``uavcover.sweep.SweepState``),
 never from the returns.
 
+The job's config is the loader's working copy for its composition
+(``SweepConfigLoader.load_job_config``: no deep copy a job), and the task's config is a copy
+of it without the Hydra node (``_without_hydra``), not a copy of all of it less the node.
+
 ``launch`` is ``hydra_joblib_launcher._core.launch`` (the same logging, loky backend and
 joblib options) with ``execute_job`` in the workers: the launcher's config loader composes
 the job's config, and ``run_job`` does what Hydra's ``run_job`` does (the job's id and
@@ -52,7 +56,9 @@ def execute_job(
     """One job in a worker: ``hydra_joblib_launcher._core.execute_job``, with ``run_job``."""
     setup_globals()
     Singleton.set_state(state)
-    cfg = hydra_context.config_loader.load_sweep_config(config, list(overrides))
+    loader = hydra_context.config_loader
+    load = getattr(loader, "load_job_config", loader.load_sweep_config)  # ours: no copy
+    cfg = load(config, list(overrides))
     return run_job(idx, cfg, hydra_context, task_function)
 
 
@@ -75,9 +81,7 @@ def run_job(idx: int, cfg: DictConfig, hydra_context, task_function) -> JobRetur
     chdir = bool(hydra_cfg.hydra.job.chdir)  # null is false from version_base 1.2 on
     try:
         ret = JobReturn()
-        task_cfg = copy.deepcopy(cfg)
-        with read_write(task_cfg), open_dict(task_cfg):
-            del task_cfg["hydra"]
+        task_cfg = _without_hydra(cfg)
         ret.overrides = OmegaConf.to_container(cfg.hydra.overrides.task)
         Path(output_dir).mkdir(parents=True, exist_ok=True)
         if chdir:
@@ -106,6 +110,27 @@ def run_job(idx: int, cfg: DictConfig, hydra_context, task_function) -> JobRetur
         HydraConfig.instance().cfg = orig_hydra_cfg
         if chdir:
             os.chdir(old_cwd)
+
+
+def _without_hydra(cfg: DictConfig) -> DictConfig:
+    """A deep copy of ``cfg`` without its Hydra node, as Hydra's ``run_job`` makes the task's
+    config (a deep copy of it all, then the node deleted), without copying the node: it is
+    two thirds of the config (~5 ms of a 7 ms copy). The node is lifted out of the config's
+    content for the copy and put back, the config otherwise untouched."""
+    content = cfg.__dict__["_content"]
+    if not isinstance(content, dict) or "hydra" not in content:
+        task_cfg = copy.deepcopy(cfg)
+        with read_write(task_cfg), open_dict(task_cfg):
+            del task_cfg["hydra"]
+        return task_cfg
+    keys = list(content)
+    node = content.pop("hydra")
+    try:
+        return copy.deepcopy(cfg)
+    finally:
+        content["hydra"] = node
+        for k in keys:  # its place among the keys, as it was
+            content[k] = content.pop(k)
 
 
 def launch(launcher, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> list:

@@ -30,6 +30,16 @@ MEMO = "_uavcover_sweep_memo"
 """The name in ``sys.modules`` of this process's memo (``_memo``)."""
 
 
+def _memo_work() -> dict[tuple, DictConfig]:
+    """This process's working copy of each composition (``load_job_config``), in the memo's
+    module object (``_memo``)."""
+    _memo()
+    memo = sys.modules[MEMO]
+    if not hasattr(memo, "work"):
+        memo.work = {}
+    return memo.work
+
+
 def _memo() -> tuple[dict[tuple, tuple[DictConfig, bool]], dict[str, Override]]:
     """This process's memo (each worker keeps its own): the composition of each set of other
     overrides with whether the shortcut reproduced Hydra's config for it, and the parsed
@@ -54,6 +64,17 @@ class SweepConfigLoader(ConfigLoaderImpl):
     def load_sweep_config(
         self, master_config: DictConfig, sweep_overrides: list[str]
     ) -> DictConfig:
+        return self._load(master_config, sweep_overrides, shared=False)
+
+    def load_job_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
+        """``load_sweep_config``, for a process that runs its jobs one at a time and is done
+        with a job's config before it asks for the next (``joblib_jobs``): the config
+        returned is this process's working copy of the job's composition, its values set
+        for this job (every job of a composition sets the same keys), not a copy of its own
+        (a deep copy of the whole config, the Hydra node and all, cost ~7 ms a job)."""
+        return self._load(master_config, sweep_overrides, shared=True)
+
+    def _load(self, master_config: DictConfig, sweep_overrides: list[str], shared: bool):
         parsed = [self._parse(text) for text in sweep_overrides]
         plain = [self._is_plain(o) for o in parsed]
         others = tuple(o.input_line for o, p in zip(parsed, plain, strict=True) if not p)
@@ -68,14 +89,21 @@ class SweepConfigLoader(ConfigLoaderImpl):
         if key not in bases:
             full = super().load_sweep_config(master_config, list(sweep_overrides))
             base = super().load_sweep_config(master_config, list(others))
-            quick = self._apply(base, master_config, parsed, values)
+            quick = self._apply(copy.deepcopy(base), master_config, parsed, values)
             same = OmegaConf.to_container(quick) == OmegaConf.to_container(full)
             bases[key] = (base, same)
             return full
         base, same = bases[key]
         if not same:
             return super().load_sweep_config(master_config, list(sweep_overrides))
-        return self._apply(base, master_config, parsed, values)
+        if not shared:
+            return self._apply(copy.deepcopy(base), master_config, parsed, values)
+        work = _memo_work()
+        if key not in work:
+            work[key] = copy.deepcopy(base)
+        cfg = work[key]
+        OmegaConf.set_readonly(cfg.hydra, False)  # as composed (the last job's set_config set it)
+        return self._apply(cfg, master_config, parsed, values)
 
     def _parse(self, text: str) -> Override:
         _, parsed = _memo()
@@ -94,10 +122,10 @@ class SweepConfigLoader(ConfigLoaderImpl):
         )
 
     @staticmethod
-    def _apply(base: DictConfig, master: DictConfig, parsed: list[Override], values) -> Any:
-        """``base`` with the plain ``values`` applied and the job's override bookkeeping set
-        as ``ConfigLoaderImpl._load_configuration_impl`` sets it."""
-        cfg = copy.deepcopy(base)
+    def _apply(cfg: DictConfig, master: DictConfig, parsed: list[Override], values) -> Any:
+        """``cfg`` (a copy of a composition) with the plain ``values`` applied and the job's
+        override bookkeeping set as ``ConfigLoaderImpl._load_configuration_impl`` sets it,
+        in place."""
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
         app = [o for o in parsed if not o.is_hydra_override()]
         dirname = cfg.hydra.job.config.override_dirname

@@ -134,6 +134,9 @@ class RecedingHorizonPlanner:
         self.power = PowerModel.build(scenario.vehicle, scenario.battery, s.power_mode, s.power_law)
         self.required_w = float(self.power.power_w(1.0))  # P_required of eq. (13)
         self.cost = performance_index(area_term(r.decision, r.min_new_area_m2, r.flat_cost))
+        self.reads_centroid = bool(r.decision)
+        """Whether the cost reads the uncovered area's centroid (eq. (8) with the decision
+        term); without it the centroid is not computed (a tenth of a decision's own work)."""
         self.bound = scenario.omega_bound_rad_s
         self.rates = scenario.candidate_rates_rad_s
         self.reach_m = 1.2 * (self.speed + self.wind_m_s) * self.tau + self.radius
@@ -387,9 +390,8 @@ class RecedingHorizonPlanner:
         if self.measures_overhead:
             self._measure(energy_j)
         window = self.coverage.window(state.x_m, state.y_m, self.reach_m)
-        decision = self.decide_in(
-            state, energy_j, time_s, window, self.coverage.uncovered_centroid()
-        )
+        centroid = self.coverage.uncovered_centroid() if self.reads_centroid else None
+        decision = self.decide_in(state, energy_j, time_s, window, centroid)
         if self.measures_overhead:
             power = self.power.power_w(load_factor(decision.omega_rad_s, self.speed))
             self._last = (energy_j, float(power) * self.tau)
