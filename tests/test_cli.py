@@ -176,3 +176,14 @@ def test_a_refusal_in_this_process_is_the_commands_own(tmp_path, args):
         there.stderr,
     )
     assert here.returncode == 2 and list((tmp_path / "b").iterdir()) == []
+
+
+def test_trajectory_false_leaves_trajectory_csv_out_of_a_single_run(tmp_path):
+    proc = run_in_process(
+        ["sim=kinematic", "mission.max_steps=2", "trajectory=false", f"hydra.run.dir={tmp_path}"],
+        tmp_path,
+    )
+    assert proc.returncode == 3, proc.stderr[-2000:]  # stopped at max_steps: files written
+    assert not (tmp_path / "trajectory.csv").exists()
+    assert json.loads((tmp_path / "summary.json").read_text())["steps"] == 2
+    assert (tmp_path / "mission.png").exists() and (tmp_path / "mission.plan").exists()

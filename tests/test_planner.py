@@ -119,3 +119,16 @@ def test_global_choice_is_no_worse_than_a_fine_grid(steps):
 def test_time_constraint_mission_lasts_at_most_T_f():
     s = run_mission(scenario_with(constraint="time", power_mode="constant")).summary()
     assert s["duration_s"] <= 420.0 + 1e-9
+
+
+def test_a_mission_without_coverage_samples_flies_the_same(paper_result):
+    """The per-sample covered area (trajectory.csv's column, a sweep's run that writes no
+    trajectory skips it) is measured beside the mission, never fed back into it."""
+    lean = run_mission(Scenario(), coverage_samples=False)
+    full = paper_result.trajectory
+    assert "covered_area_m2" not in lean.trajectory and "covered_area_m2" in full
+    assert set(lean.trajectory) == set(full) - {"covered_area_m2"}
+    for name, values in lean.trajectory.items():
+        assert np.array_equal(values, full[name], equal_nan=True), name
+    assert lean.uncovered.equals_exact(paper_result.uncovered, 0.0)
+    assert lean.end_reason == paper_result.end_reason

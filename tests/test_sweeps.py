@@ -475,3 +475,80 @@ def test_the_report_is_up_to_date_only_while_its_inputs_are_unchanged(tmp_path):
     assert reproduce.report_current(report, results, figures)
     report.write_text("# Results\n")  # drawn by `make figures`: no stamp, so not known current
     assert not reproduce.report_current(report, results, figures)
+
+
+def test_a_sweep_keeps_trajectory_csv_only_for_the_runs_it_exports(tmp_path):
+    """A 6-DOF run's trajectory.csv is ~1 MB and cost an eighth of the run to write: a sweep
+    keeps it for the runs it exports (here Fig. 10's example: tau = 6 s, scenario 0), or
+    for every run with ``trajectory=true`` (other entries: the run key says which)."""
+    args = ["experiment=fig10_11", "tau=5,6", "scenario.count=2"]
+    proc = run_cli(["-m", *args, *KINEMATIC[:2], f"results_dir={tmp_path / 'results'}"], tmp_path)
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
+    frame = read(tmp_path, "fig10_11")
+    cache = RunCache(tmp_path / "results")
+    kept = {
+        (row.tau_s, row.scenario_index): "trajectory.csv" in cache.files(row.run_key)
+        for row in frame.itertuples()
+    }
+    assert kept == {(5.0, 0): False, (5.0, 1): False, (6.0, 0): True, (6.0, 1): False}
+    example = frame[(frame["tau_s"] == 6.0) & (frame["scenario_index"] == 0)].iloc[0]
+    exported = tmp_path / "results" / "fig10_11_tau6_trajectory.csv"
+    assert exported.read_bytes() == (cache.path(example.run_key) / "trajectory.csv").read_bytes()
+    assert all(cache.get(k) is not None for k in frame["run_key"])  # entries without one verify
+    proc = run_cli(
+        ["-m", *args, *KINEMATIC[:2], "trajectory=true", f"results_dir={tmp_path / 'results'}"],
+        tmp_path,
+    )
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
+    every = read(tmp_path, "fig10_11")
+    assert all("trajectory.csv" in cache.files(k) for k in every["run_key"])
+    # the others get entries of their own; the exported run kept its trajectory already
+    assert set(every["run_key"]) & set(frame["run_key"]) == {example.run_key}
+    cols = ["coverage_pct", "exit_distance_m", "energy_left_j"]
+    assert every[cols].equals(frame[cols])  # the same missions
+
+
+def test_trajectory_false_in_a_sweep_that_exports_is_refused_in_one_line(tmp_path):
+    proc = run_cli(
+        [
+            "-m",
+            "experiment=fig10_11",
+            "tau=6",
+            *KINEMATIC,
+            "trajectory=false",
+            f"results_dir={tmp_path / 'results'}",
+        ],
+        tmp_path,
+    )
+    assert proc.returncode == 2
+    (line,) = proc.stderr.strip().splitlines()
+    assert "trajectory=false" in line and "export_trajectory_tau_s=6" in line
+    assert "allowed: null or true" in line and "Traceback" not in proc.stderr
+    assert not (tmp_path / "results" / "fig10_11.csv").exists()
+
+
+def test_the_index_written_from_a_sweeps_table_is_what_composing_every_job_gives(
+    tmp_path, monkeypatch
+):
+    """After a sweep, make reproduce indexes the keys its table lists instead of composing
+    every job again: they must be the keys composing every job finds."""
+    import reproduce
+
+    jobs = [["experiment=fig10_11", f"tau={t}", *KINEMATIC] for t in (5, 6)]
+    monkeypatch.setattr(
+        reproduce,
+        "sweep_jobs",
+        lambda name, results: [[*j, f"results_dir={results}"] for j in jobs],
+    )
+    results = tmp_path / "results"
+    proc = sweep(tmp_path, "experiment=fig10_11", "tau=5,6", *KINEMATIC[1:], sim="kinematic")
+    assert proc.returncode == EARLY, proc.stderr[-2000:]
+    cache = RunCache(results)
+    composed = reproduce.experiment_keys("fig10_11", results, cache)
+    assert composed is not None and composed[2] and len(composed[0]) == 2  # composed, verified
+    (results / "runs" / reproduce.KEY_INDEX / "fig10_11.json").unlink()
+    reproduce.index_from_table("fig10_11", results)
+    indexed = reproduce.experiment_keys("fig10_11", results, cache)
+    assert indexed is not None and not indexed[2]  # from the index
+    assert indexed[:2] == composed[:2]
+    assert reproduce.up_to_date("fig10_11", results) == 2
