@@ -552,3 +552,18 @@ def test_the_index_written_from_a_sweeps_table_is_what_composing_every_job_gives
     assert indexed is not None and not indexed[2]  # from the index
     assert indexed[:2] == composed[:2]
     assert reproduce.up_to_date("fig10_11", results) == 2
+
+
+def test_what_a_killed_worker_left_of_an_entry_goes_with_the_next_build(tmp_path):
+    from uavcover.cache import STAGING
+
+    cache = RunCache(tmp_path)
+    staging = cache.root / STAGING
+    for left in ("k-1-2", "other-1-2"):  # a killed build of k, one of another key
+        (staging / left).mkdir(parents=True)
+        (staging / left / "summary.json").write_text("{")
+    with cache.lock("k"), cache.build("k") as entry:
+        (entry / "summary.json").write_text('{"steps": 1}\n')
+    assert cache.get("k") == {"steps": 1}
+    assert sorted(p.name for p in staging.iterdir()) == ["other-1-2"]  # k's gone, not other's
+    assert [p.name for p in cache.root.iterdir() if not p.name.startswith(".")] == ["k"]

@@ -9,7 +9,7 @@ matters (with the same versions, forcing OpenBLAS's kernels moved the paper's mi
 tau = 6 s from 74.5 % to 63.3-72.5 %), and a cache filled under other arithmetic is flown
 again rather than mixed in.
 
-An entry is built in a temporary folder beside the cache (``runs/.tmp-<key>-...``), its
+An entry is built in a temporary folder of the cache's own (``runs/.tmp/<key>-...``), its
 ``manifest.json`` written last (every file's name, size and sha256, and the row count of
 ``trajectory.csv`` where the run wrote one: a sweep's runs write it only where the sweep
 exports them, ``cli.trajectory_wanted``), and the folder renamed into place whole. An
@@ -46,6 +46,10 @@ RUN_FILES = ("summary.json",)
 """Files every entry holds (trajectory.csv, the plots and the exports are kept too when a
 sweep writes them: ``trajectory``, ``plot``, ``export.files``; the run key says whether
 trajectory.csv is written)."""
+STAGING = ".tmp"
+"""Under ``runs/``: the folder entries are built in (``RunCache.build``). Its own, so that
+looking for what a killed worker left of a key lists a handful of folders, not every entry
+of the cache (22 ms a run in a cache of 19,000 entries)."""
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = 1
 
@@ -211,17 +215,18 @@ class RunCache:
         """A temporary folder for a new entry of ``key``; installed whole when the block
         ends without error (its manifest written last), discarded otherwise. Hold
         ``lock(key)`` around it."""
-        self.root.mkdir(parents=True, exist_ok=True)
-        for stale in self.root.glob(f".tmp-{key}-*"):  # left by a killed worker
+        staging = self.root / STAGING
+        staging.mkdir(parents=True, exist_ok=True)
+        for stale in staging.glob(f"{key}-*"):  # left by a killed worker
             shutil.rmtree(stale, ignore_errors=True)
-        tmp = self.root / f".tmp-{key}-{os.getpid()}-{time.time_ns()}"
+        tmp = staging / f"{key}-{os.getpid()}-{time.time_ns()}"
         tmp.mkdir()
         try:
             yield tmp
             write_manifest(tmp, key)
             dest = self.path(key)
             if dest.exists():  # a damaged entry: move it aside, then install the new one
-                trash = self.root / f".tmp-{key}-old-{time.time_ns()}"
+                trash = staging / f"{key}-old-{time.time_ns()}"
                 dest.rename(trash)
                 shutil.rmtree(trash, ignore_errors=True)
             tmp.rename(dest)
