@@ -143,6 +143,13 @@ def entry_verifies(name: str, cache, key: str) -> bool:
     return summary is not None
 
 
+def export_choices(cfg) -> dict:
+    """What an experiment's config exports: ``export``, the tau of its example run (or None),
+    and ``paths``, whether it exports every run's path."""
+    tau = cfg.get("export_trajectory_tau_s")
+    return {"export": None if tau is None else float(tau), "paths": bool(cfg.get("export_paths"))}
+
+
 def experiment_keys(name: str, results: Path, cache) -> tuple[list[str], dict, bool] | None:
     """Every job's run key in sweep order, what the figure exports (``export``: the tau of
     its example run or None, ``paths``: whether it exports paths), and whether every entry
@@ -177,12 +184,8 @@ def experiment_keys(name: str, results: Path, cache) -> tuple[list[str], dict, b
             if not entry_verifies(name, cache, key):
                 return None
             keys.append(key)
-            tau = cfg.get("export_trajectory_tau_s")
-            exports = {
-                "export": None if tau is None else float(tau),
-                "paths": bool(cfg.get("export_paths")),
-            }
-    write_index(name, results, keys, exports)
+            exports = export_choices(cfg)
+    write_index(name, results, keys, exports, digest)
     return keys, exports, True
 
 
@@ -334,17 +337,18 @@ def index_from_table(name: str, results: Path) -> None:
     register_configs()
     with initialize_config_dir(config_dir=CONF_DIR, version_base=None):
         cfg = compose("config", overrides=[f"experiment={name}"])
-    tau = cfg.get("export_trajectory_tau_s")
-    paths = bool(cfg.get("export_paths"))
-    exports = {"export": None if tau is None else float(tau), "paths": paths}
-    write_index(name, results, [str(k) for k in rows["run_key"]], exports)
+    write_index(name, results, [str(k) for k in rows["run_key"]], export_choices(cfg))
 
 
-def write_index(name: str, results: Path, keys: list[str], exports: dict) -> None:
-    """``results/runs/.keys/<name>.json``: the run keys and exports with their inputs' digest."""
+def write_index(
+    name: str, results: Path, keys: list[str], exports: dict, digest: str | None = None
+) -> None:
+    """``results/runs/.keys/<name>.json``: the run keys and exports with their inputs'
+    digest (``digest``, when the caller has it: ``key_inputs_digest`` reads every file of
+    ``conf/``, ``hydra_plugins/`` and ``examples/``)."""
     index = results / "runs" / KEY_INDEX / f"{name}.json"
     index.parent.mkdir(parents=True, exist_ok=True)
-    digest = key_inputs_digest(name, results)
+    digest = digest or key_inputs_digest(name, results)
     tmp = index.with_name(f".{index.name}.{os.getpid()}")
     tmp.write_text(json.dumps({"inputs": digest, "keys": keys, "exports": exports}))
     tmp.replace(index)
@@ -387,7 +391,6 @@ def _reproduce(args) -> int:
     checked = {} if args.overrides else checked_experiments(args.experiments, args.results)
     swept: list[str] = []
     unfinished: set[str] = set()  # sweeps that failed (already named in ``failed``)
-    todo = []
     for name in args.experiments:
         runs = checked.get(name, 0)
         if runs:
@@ -397,8 +400,6 @@ def _reproduce(args) -> int:
                 flush=True,
             )
             continue
-        todo.append(name)
-    for name in todo:
         flew = True
         swept.append(name)
         sweep = [
